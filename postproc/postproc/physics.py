@@ -1,0 +1,36 @@
+"""Kernel and equation of state used by postproc (same formulas as the engine)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .runconf import EosParams
+
+
+def wendland_2d(r: np.ndarray, h: float) -> np.ndarray:
+    """Quintic Wendland kernel in 2-D, Eq. 3 of the paper.
+
+    W(r, h) = alpha_D (1 - q/2)^4 (2q + 1) for 0 <= q = r/h <= 2, 0 beyond,
+    alpha_D = 7 / (4 pi h^2).  Integrates to 1 over the plane.
+    """
+    q = np.asarray(r, dtype=np.float64) / h
+    alpha_d = 7.0 / (4.0 * np.pi * h * h)
+    t = np.clip(1.0 - 0.5 * q, 0.0, None)
+    return alpha_d * t**4 * (2.0 * q + 1.0)
+
+
+def pressure_from_density(rho: np.ndarray, eos: EosParams) -> np.ndarray:
+    """Pressure from density with the run's equation of state.
+
+    Morris, Eq. 12: P = c0^2 (rho - rho0).
+    Tait,   Eq. 11: P = c0^2 rho0 / gamma ((rho / rho0)^gamma - 1)  (the paper has gamma = 7).
+    Computed in float64, returned as float32 (the precision of snapshot fields).
+    """
+    r = np.asarray(rho, dtype=np.float64)
+    if eos.eos == "morris":
+        p = eos.c0**2 * (r - eos.rho0)  # Eq. 12
+    elif eos.eos == "tait":
+        p = eos.c0**2 * eos.rho0 / eos.tait_gamma * ((r / eos.rho0) ** eos.tait_gamma - 1.0)  # Eq. 11
+    else:
+        raise ValueError(f"unknown equation of state {eos.eos!r} (morris or tait)")
+    return p.astype(np.float32)
