@@ -29,7 +29,7 @@ $(VENV)/.stamp: requirements.lock gencase/pyproject.toml postproc/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip
 	$(VPY) -m pip install -q -r requirements.lock
-	$(VPY) -m pip install -q --no-deps -e gencase -e postproc
+	$(VPY) -m pip install -q --no-deps --config-settings editable_mode=compat -e gencase -e postproc
 	touch $@
 
 venv: $(VENV)/.stamp

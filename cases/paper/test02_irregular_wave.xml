@@ -1,0 +1,22 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Paper test 2 (Yang et al. 2023, Tables 1 and 5), from /work/shared/reference/paper_cases.csv.
+     Engine frame: bed at z = 0, still water at z = depth, x = 0 at the inlet interface.
+     The flume is the paper's domain (12 m) followed by its damping zone (6 m): length 18 m,
+     which reproduces the particle count of the paper's Table 4 (88,600 at dp = 0.02 for test 3). -->
+<case name="test02_irregular_wave" version="1">
+  <description>Paper test 2: irregular wave.</description>
+  <constants g="9.81" rho0="1000" c0="109.6"/>
+  <particles dp="0.02"/>
+  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
+  <geometry kind="flume" length="18" depth="1.5" height="3"/>
+  <waves kind="irregular" spectrum="jonswap" gamma="3.3" hs="0.10" tp="2"/>
+  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- paper section 3.3: both components, beta 10 (linear waves alone) -->
+  <damping x0="12" x1="18" beta="10" components="xz"/>
+  <run t_end="40" dt_out="0.05"/>
+  <!-- mid-domain gauges; velocity at z/d = -1/3 (engine z = 1 m) -->
+  <gauges>
+    <gauge name="eta_mid" x="6" kind="eta"/>
+    <gauge name="vel_mid" x="6" z="1" kind="velocity"/>
+  </gauges>
+</case>

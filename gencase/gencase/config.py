@@ -1,0 +1,166 @@
+"""Case configuration: the single home of every gencase default.
+
+A case XML file (see docs/case-format.md) is read into a :class:`CaseConfig`. Each XML section maps to
+one dataclass below and each XML attribute to the dataclass field of the same name; ``--set
+section.field=VALUE`` addresses the same names. The wave and current sections map to
+:class:`gencase.theory.spec.WaveSpec` and :class:`gencase.theory.spec.CurrentSpec`, which hold their own
+defaults. The XSD schema carries types only, never defaults.
+
+``None`` in a field means "derived" (documented per field); the derived value is computed in
+:mod:`gencase.resolve`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal, Optional
+
+from gencase.theory.spec import CurrentSpec, WaveSpec
+
+EosKind = Literal["morris", "tait"]
+DiffusionKind = Literal["fourtakas", "none"]
+BoundaryKind = Literal["mdbc", "dbc"]
+GeometryKind = Literal["tank", "flume", "dambreak"]
+DampingComponents = Literal["xz", "z", "x"]
+GaugeKind = Literal["eta", "velocity"]
+
+#: Field names of the particle format (docs/formats.md section 1); valid entries of run.output_fields.
+SNAPSHOT_FIELDS: tuple[str, ...] = ("id", "type", "x", "z", "vx", "vz", "rho", "p", "gx", "gz")
+
+#: Hard limits that keep generation bounded whatever the input (not user defaults).
+MAX_PARTICLES = 5_000_000
+MAX_GAUGES = 10_000
+
+
+@dataclass(frozen=True)
+class ConstantsConfig:
+    """Physical constants. ``c0`` wins over ``c0_coef`` when given; otherwise c0 = c0_coef * sqrt(g * d_ref)
+    with d_ref the still-water depth (the column height for a dam break)."""
+
+    g: float = 9.81  # gravity [m/s^2], acting in -z
+    rho0: float = 1000.0  # reference density [kg/m^3] (the paper's value, below Eq. 11)
+    c0: Optional[float] = None  # speed of sound [m/s]; None: derived from c0_coef
+    c0_coef: float = 20.0  # coefficient of sqrt(g d_ref) (DualSPHysics' coefsound default)
+
+
+@dataclass(frozen=True)
+class ParticlesConfig:
+    """Resolution. h = coefh * sqrt(2) * dp (the paper, below Eq. 3)."""
+
+    dp: float = 0.0  # particle spacing [m]; required (> 0)
+    coefh: float = 1.5  # the paper's value
+    boundary_layers: Optional[int] = None  # None: ceil(2 h / dp), full kernel support (5 for coefh 1.5)
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Solver options (paper section 2)."""
+
+    visc_alpha: float = 0.01  # artificial viscosity alpha (Eq. 6)
+    density_diffusion: DiffusionKind = "fourtakas"  # Eqs. 9-10
+    delta: float = 0.1  # density diffusion delta (Eq. 9)
+    eos: EosKind = "morris"  # Eq. 12 (morris) or Eq. 11 (tait)
+    tait_gamma: float = 7.0  # Tait exponent (Eq. 11)
+    cfl: float = 0.2  # CFL number (paper section 2.1)
+    boundary: BoundaryKind = "mdbc"  # modified dynamic boundary condition (paper section 2.2)
+    mdbc_det_min: float = 1e-3  # below this determinant mDBC falls back to Shepard (first order above)
+
+
+@dataclass(frozen=True)
+class GeometryConfig:
+    """The 2-D domain. Engine frame: bed interface at z = 0; x = 0 at the left wall (tank, dam break) or at
+    the inlet interface (flume). ``length``: tank length between wall interfaces, or flume fluid length
+    between the inlet and outlet interfaces. ``height``: wall top (tank, dam break) or top of the region
+    of interest (flume, used for the domain box)."""
+
+    kind: GeometryKind = "tank"
+    length: float = 0.0  # [m]; required
+    depth: float = 0.0  # still-water depth d [m]; required for tank and flume (unused for dambreak)
+    height: float = 0.0  # [m]; required
+    column_width: float = 0.0  # dam break only: water column width a [m] from the left wall
+    column_height: float = 0.0  # dam break only: water column height [m]
+
+
+@dataclass(frozen=True)
+class OpenBoundaryConfig:
+    """Flume inlet/outlet buffers (paper section 3.1). Engine treatment comes in a later issue."""
+
+    buffer_layers: int = 8  # layers of buffer particles at the inlet and the outlet (the paper's 8)
+    inlet_heights: int = 3  # heights per inlet section where velocity is imposed (parabolic fit)
+    inlet_sections: int = 3  # vertical sections of the inlet buffer (the paper's 3)
+
+
+@dataclass(frozen=True)
+class DampingConfig:
+    """Damping zone, Eqs. 31-32. Active when the XML has a <damping> element. The zone is [x0, x1];
+    ``length`` instead places it at the end of the fluid domain: x0 = L - length, x1 = L."""
+
+    enabled: bool = False
+    x0: Optional[float] = None  # [m]
+    x1: Optional[float] = None  # [m]
+    length: Optional[float] = None  # [m]; alternative to x0/x1
+    beta: float = 10.0  # reduction coefficient (Eq. 32); the paper uses 10 for waves, 300 with a current
+    components: DampingComponents = "xz"  # velocity components damped; "z" = the paper's current-safe zone
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Run control."""
+
+    t_end: float = 0.0  # end time [s]; required (> 0)
+    dt_out: float = 0.0  # snapshot interval [s]; required (> 0, <= t_end)
+    output_fields: tuple[str, ...] = ("id", "type", "x", "z", "vx", "vz", "rho", "p")
+    rho_min_ratio: float = 0.7  # instability: fluid density below rho_min_ratio * rho0 (DualSPHysics 700)
+    rho_max_ratio: float = 1.3  # instability: fluid density above rho_max_ratio * rho0 (DualSPHysics 1300)
+    threads: int = 0  # OpenMP threads (0 = all cores)
+
+
+@dataclass(frozen=True)
+class GaugeConfig:
+    """A probe for postproc. x, z in the engine frame; z required for kind velocity."""
+
+    name: str
+    x: float
+    kind: GaugeKind = "eta"
+    z: Optional[float] = None
+
+
+@dataclass(frozen=True)
+class CaseConfig:
+    """The whole case as written (before derivation)."""
+
+    name: str
+    constants: ConstantsConfig = field(default_factory=ConstantsConfig)
+    particles: ParticlesConfig = field(default_factory=ParticlesConfig)
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    geometry: GeometryConfig = field(default_factory=GeometryConfig)
+    waves: WaveSpec = field(default_factory=WaveSpec)
+    current: CurrentSpec = field(default_factory=CurrentSpec)
+    open_boundary: OpenBoundaryConfig = field(default_factory=OpenBoundaryConfig)
+    damping: DampingConfig = field(default_factory=DampingConfig)
+    run: RunConfig = field(default_factory=RunConfig)
+    gauges: tuple[GaugeConfig, ...] = ()
+    description: str = ""
+
+
+#: Section name (XML element under <case>, prefix of --set names) -> CaseConfig attribute holding it.
+SECTIONS: tuple[str, ...] = (
+    "constants",
+    "particles",
+    "physics",
+    "geometry",
+    "waves",
+    "current",
+    "open_boundary",
+    "damping",
+    "run",
+)
+
+#: Fields that the XML must give (section, field) - unless noted per geometry kind in resolve.
+REQUIRED: tuple[tuple[str, str], ...] = (
+    ("particles", "dp"),
+    ("geometry", "kind"),
+    ("geometry", "length"),
+    ("geometry", "height"),
+    ("run", "t_end"),
+    ("run", "dt_out"),
+)

@@ -1,0 +1,93 @@
+"""The resolved run configuration ``run.conf`` (format ``wcf-run 1``, docs/formats.md section 2).
+
+gencase writes every key explicitly; the engine defaults nothing. :func:`parse_run_conf` is a strict
+reader (used by the tests and by anyone who wants to read a case directory back).
+"""
+from __future__ import annotations
+
+from gencase.resolve import Resolved
+
+#: Every key of formats.md section 2, in the documented order.
+KEYS: tuple[str, ...] = (
+    "format", "case_name", "particles_file", "gravity", "rho0", "c0", "eos", "tait_gamma", "dp", "h",
+    "mass_fluid", "mass_boundary", "visc_alpha", "density_diffusion", "delta", "boundary", "mdbc_det_min",
+    "cfl", "still_water_level", "domain_xmin", "domain_xmax", "domain_zmin", "domain_zmax",
+    "rho_min", "rho_max", "t_end", "dt_out", "output_fields", "threads",
+)
+
+
+def _f(v: float) -> str:
+    """Shortest text that reads back to the same float64."""
+    return repr(float(v))
+
+
+def run_conf_values(res: Resolved, particles_file: str = "particles.bin") -> dict[str, str]:
+    """Key -> value text for every key of run.conf."""
+    cfg = res.config
+    con, ph, run = cfg.constants, cfg.physics, cfg.run
+    xmin, xmax, zmin, zmax = res.domain
+    values = {
+        "format": "wcf-run 1",
+        "case_name": cfg.name,
+        "particles_file": particles_file,
+        "gravity": _f(con.g),
+        "rho0": _f(con.rho0),
+        "c0": _f(res.c0),
+        "eos": ph.eos,
+        "tait_gamma": _f(ph.tait_gamma),
+        "dp": _f(cfg.particles.dp),
+        "h": _f(res.h),
+        "mass_fluid": _f(res.mass),
+        "mass_boundary": _f(res.mass),
+        "visc_alpha": _f(ph.visc_alpha),
+        "density_diffusion": ph.density_diffusion,
+        "delta": _f(ph.delta),
+        "boundary": ph.boundary,
+        "mdbc_det_min": _f(ph.mdbc_det_min),
+        "cfl": _f(ph.cfl),
+        "still_water_level": _f(res.still_water_level),
+        "domain_xmin": _f(xmin),
+        "domain_xmax": _f(xmax),
+        "domain_zmin": _f(zmin),
+        "domain_zmax": _f(zmax),
+        "rho_min": _f(res.rho_min),
+        "rho_max": _f(res.rho_max),
+        "t_end": _f(run.t_end),
+        "dt_out": _f(run.dt_out),
+        "output_fields": ",".join(run.output_fields),
+        "threads": str(run.threads),
+    }
+    assert tuple(values) == KEYS
+    return values
+
+
+def format_run_conf(res: Resolved, particles_file: str = "particles.bin") -> str:
+    """The text of run.conf."""
+    lines = [
+        "# wcf-run 1: resolved run configuration written by gencase (docs/formats.md section 2).",
+        "# Every key is explicit; the engine defaults nothing.",
+    ]
+    lines += [f"{k} = {v}" for k, v in run_conf_values(res, particles_file).items()]
+    return "\n".join(lines) + "\n"
+
+
+def parse_run_conf(text: str, name: str = "run.conf") -> dict[str, str]:
+    """Strict reader: key -> raw value; raise ValueError naming file:line:key on a duplicate, an unknown
+    key, a line without ``=``, or a missing key."""
+    out: dict[str, str] = {}
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        if "=" not in line:
+            raise ValueError(f"{name}:{lineno}: expected key = value")
+        key, value = (s.strip() for s in line.split("=", 1))
+        if key not in KEYS:
+            raise ValueError(f"{name}:{lineno}: {key}: unknown key")
+        if key in out:
+            raise ValueError(f"{name}:{lineno}: {key}: duplicate key")
+        out[key] = value
+    missing = [k for k in KEYS if k not in out]
+    if missing:
+        raise ValueError(f"{name}: missing keys {', '.join(missing)}")
+    return out

@@ -1,0 +1,70 @@
+"""Validation 1 (issue 2): still water in a closed tank stays at rest and hydrostatic.
+
+Tank: 2 m x 0.5 m of water, dp = 0.02 m, mDBC bed and walls, c0 = 10 sqrt(g d), run for 2 s.
+Tolerances (from the issue): after 2 s, max |v| < 1 % of sqrt(g d); bed pressure within 2 % of
+rho0 g d; no particle lost; free surface within dp of its rest level.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from postproc.gauges import surface_profile
+from postproc.physics import pressure_from_density
+from postproc.runconf import EosParams, KernelParams, read_run_conf
+from postproc.snapshot import list_snapshots, read_snapshot
+
+from integration_lib import CASES, gencase, run_engine
+
+G, RHO0, D, L, DP = 9.81, 1000.0, 0.5, 2.0, 0.02
+
+
+@pytest.fixture(scope="module")
+def still_case(tmp_path_factory) -> Path:
+    case = gencase(CASES / "still_water.xml", tmp_path_factory.mktemp("still") / "case",
+                   "run.t_end=2.0", "run.dt_out=0.5", "particles.dp=0.02")
+    run_engine(case)
+    return case
+
+
+def test_reaches_end_and_keeps_every_particle(still_case: Path) -> None:
+    snaps = list_snapshots(still_case)
+    first, last = read_snapshot(snaps[0]), read_snapshot(snaps[-1])
+    assert last.time == pytest.approx(2.0, abs=0.01)
+    assert last.counts.as_tuple() == first.counts.as_tuple()
+    fluid = last["type"] == 0
+    assert fluid.sum() == (L / DP) * (D / DP)
+    x, z = last["x"][fluid], last["z"][fluid]
+    assert x.min() > 0 and x.max() < L and z.min() > 0, "fluid left the tank"
+
+
+def test_velocity_below_one_percent_of_shallow_water_speed(still_case: Path) -> None:
+    last = read_snapshot(list_snapshots(still_case)[-1])
+    fluid = last["type"] == 0
+    vmax = float(np.hypot(last["vx"][fluid], last["vz"][fluid]).max())
+    assert vmax < 0.01 * math.sqrt(G * D), f"max |v| = {vmax:.4f} m/s"
+
+
+def test_bed_pressure_hydrostatic_within_two_percent(still_case: Path) -> None:
+    """Pressure of the fluid extrapolated to the bed (z = 0) by a linear fit p(z) over the
+    column away from the walls and the surface region, against rho0 g d."""
+    last = read_snapshot(list_snapshots(still_case)[-1])
+    conf = read_run_conf(still_case / "run.conf")
+    fluid = (last["type"] == 0) & (last["x"] > 0.2) & (last["x"] < L - 0.2) & (last["z"] < D - 0.1)
+    rho = last["rho"][fluid].astype(float)
+    p = pressure_from_density(rho, EosParams.from_conf(conf))
+    slope, p_bed = np.polyfit(last["z"][fluid], p, 1)
+    assert p_bed == pytest.approx(RHO0 * G * D, rel=0.02)
+    assert slope == pytest.approx(-RHO0 * G, rel=0.05)
+
+
+def test_free_surface_within_dp_of_rest(still_case: Path) -> None:
+    last = read_snapshot(list_snapshots(still_case)[-1])
+    params = KernelParams.from_conf(read_run_conf(still_case / "run.conf"))
+    xs = np.linspace(0.1, L - 0.1, 20)
+    eta = surface_profile(last, xs, params)
+    assert np.all(np.isfinite(eta))
+    assert np.abs(eta).max() < DP, f"surface deviates by {np.abs(eta).max():.4f} m"
