@@ -15,6 +15,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from gencase import __version__
 from gencase.errors import CaseError, Origin
 from gencase.geometry import ParticleSet, generate
@@ -142,6 +144,20 @@ def write_sea_files(res: Resolved, outdir: Path, case: ParsedCase | None = None)
     return sorted(Path(p).name for p in written.values())
 
 
+def set_initial_current(res: Resolved, ps: ParticleSet) -> None:
+    """The current profile U_c(z) in the whole domain at t = 0 (paper Section 3.1): fluid and buffer
+    particles get vx = U_c(z) (engine frame z, held at U_c(d) above the still surface)."""
+    cfg = res.config
+    if cfg.current.kind == "none":
+        return
+    from gencase.theory import CurrentProfile
+
+    profile = CurrentProfile.from_spec(cfg.current, res.still_water_level)
+    moving = ps.type != 1  # fluid and buffers; boundary particles stay at rest
+    z_theory = np.minimum(ps.z[moving] - res.still_water_level, 0.0)
+    ps.vx[moving] = np.asarray(profile.U(z_theory), dtype=np.float32)
+
+
 def _check_outdir(outdir: Path, force: bool) -> None:
     if outdir.exists() or outdir.is_symlink():
         if not force:
@@ -164,10 +180,11 @@ def write_case_dir(case: ParsedCase, res: Resolved, outdir: str | Path, force: b
     ps = generate(res)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
     try:
-        write_snapshot(tmp / PARTICLES_FILE, snapshot_of(ps, res.config.physics.boundary == "mdbc"))
-        (tmp / "run.conf").write_text(format_run_conf(res, PARTICLES_FILE), encoding="utf-8")
-        (tmp / "case.xml").write_bytes(case.source)
         extra = write_sea_files(res, tmp, case)
+        set_initial_current(res, ps)
+        write_snapshot(tmp / PARTICLES_FILE, snapshot_of(ps, res.config.physics.boundary == "mdbc"))
+        (tmp / "run.conf").write_text(format_run_conf(res, PARTICLES_FILE, tuple(extra)), encoding="utf-8")
+        (tmp / "case.xml").write_bytes(case.source)
         doc = case_json(case, res, ps, extra)
         (tmp / "case.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
         os.chmod(tmp, 0o755)

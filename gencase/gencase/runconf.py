@@ -13,6 +13,10 @@ KEYS: tuple[str, ...] = (
     "mass_fluid", "mass_boundary", "visc_alpha", "density_diffusion", "delta", "boundary", "mdbc_det_min",
     "cfl", "still_water_level", "domain_xmin", "domain_xmax", "domain_zmin", "domain_zmax",
     "rho_min", "rho_max", "t_end", "dt_out", "output_fields", "threads",
+    # section 2.1: open boundaries and damping
+    "open_boundaries", "inlet_x", "outlet_x", "buffer_layers", "inlet_file", "current_file",
+    "outlet_level", "obc_det_min", "damping", "damping_x0", "damping_x1", "damping_beta",
+    "damping_components",
 )
 
 
@@ -21,8 +25,9 @@ def _f(v: float) -> str:
     return repr(float(v))
 
 
-def run_conf_values(res: Resolved, particles_file: str = "particles.bin") -> dict[str, str]:
-    """Key -> value text for every key of run.conf."""
+def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
+                    sea_files: tuple[str, ...] = ()) -> dict[str, str]:
+    """Key -> value text for every key of run.conf. ``sea_files``: the inlet/current files written."""
     cfg = res.config
     con, ph, run = cfg.constants, cfg.physics, cfg.run
     xmin, xmax, zmin, zmax = res.domain
@@ -57,17 +62,35 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin") -> dic
         "output_fields": ",".join(run.output_fields),
         "threads": str(run.threads),
     }
+    flume = cfg.geometry.kind == "flume"
+    damped = res.damping_x0 is not None
+    values.update({
+        "open_boundaries": "on" if flume else "off",
+        "inlet_x": _f(0.0),
+        "outlet_x": _f(cfg.geometry.length if flume else 0.0),
+        "buffer_layers": str(cfg.open_boundary.buffer_layers if flume else 0),
+        "inlet_file": "inlet.dat" if flume and "inlet.dat" in sea_files else "none",
+        "current_file": "current.dat" if flume and "current.dat" in sea_files else "none",
+        "outlet_level": _f(res.still_water_level),
+        "obc_det_min": _f(ph.mdbc_det_min),
+        "damping": "on" if damped else "off",
+        "damping_x0": _f(res.damping_x0 if damped else 0.0),
+        "damping_x1": _f(res.damping_x1 if damped else 0.0),
+        "damping_beta": _f(cfg.damping.beta),
+        "damping_components": cfg.damping.components,
+    })
     assert tuple(values) == KEYS
     return values
 
 
-def format_run_conf(res: Resolved, particles_file: str = "particles.bin") -> str:
+def format_run_conf(res: Resolved, particles_file: str = "particles.bin",
+                    sea_files: tuple[str, ...] = ()) -> str:
     """The text of run.conf."""
     lines = [
         "# wcf-run 1: resolved run configuration written by gencase (docs/formats.md section 2).",
         "# Every key is explicit; the engine defaults nothing.",
     ]
-    lines += [f"{k} = {v}" for k, v in run_conf_values(res, particles_file).items()]
+    lines += [f"{k} = {v}" for k, v in run_conf_values(res, particles_file, sea_files).items()]
     return "\n".join(lines) + "\n"
 
 
