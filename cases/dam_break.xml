@@ -8,7 +8,10 @@
   <!-- c0 = 20 sqrt(g H) is about 10 times the front speed 2 sqrt(g H) -->
   <constants g="9.81" rho0="1000" c0_coef="20"/>
   <particles dp="0.01"/>
-  <physics boundary="mdbc" eos="morris"/>
+  <!-- alpha = 0.1 (DualSPHysics' dam-break value) rather than the wave default 0.01: with 0.01 the
+       front runs up to 17 % ahead of Koshizuka & Oka at T = 2.7; with 0.1 it stays within 7 %
+       (measured at dp = 0.01, tests/integration/test_dam_break.py) -->
+  <physics boundary="mdbc" eos="morris" visc_alpha="0.1"/>
   <geometry kind="dambreak" length="1.6" height="1.0" column_width="0.3" column_height="0.6"/>
   <run t_end="1.0" dt_out="0.02"/>
   <gauges>

@@ -45,23 +45,23 @@ def front(tmp_path_factory) -> pd.DataFrame:
         s = read_snapshot(path)
         fluid = s["type"] == 0
         rows.append((s.time * math.sqrt(2 * G / A), (s["x"][fluid].max() + dp / 2) / A))
-    return pd.DataFrame(rows, columns=["T", "Z"])
+    return pd.DataFrame(rows, columns=["Tnd", "Znd"])
 
 
 def test_front_starts_at_the_column_edge(front: pd.DataFrame) -> None:
-    assert front.T.iloc[0] == 0.0
-    assert front.Z.iloc[0] == pytest.approx(1.0, abs=1e-9)
+    assert front.Tnd.iloc[0] == 0.0
+    assert front.Znd.iloc[0] == pytest.approx(1.0, abs=1e-9)
 
 
 def test_front_matches_koshizuka_oka_within_10_percent(front: pd.DataFrame) -> None:
     exp = experiment("koshizuka_oka")
-    exp = exp[(exp.T >= T_RANGE[0]) & (exp.T <= T_RANGE[1])]
+    exp = exp[(exp["T"] >= T_RANGE[0]) & (exp["T"] <= T_RANGE[1])]
     assert len(exp) >= 5
-    z_sph = np.interp(exp.T, front.T, front.Z)
-    rel = np.abs(z_sph - exp.Z.to_numpy()) / exp.Z.to_numpy()
-    report = ", ".join(f"T={t:.2f}: {zs:.3f} vs {ze:.3f}" for t, zs, ze in zip(exp.T, z_sph, exp.Z))
+    z_sph = np.interp(exp["T"], front.Tnd, front.Znd)
+    rel = np.abs(z_sph - exp["Z"].to_numpy()) / exp["Z"].to_numpy()
+    report = ", ".join(f"T={t:.2f}: {zs:.3f} vs {ze:.3f}" for t, zs, ze in zip(exp["T"], z_sph, exp["Z"]))
     assert rel.max() < TOLERANCE, f"front off by {rel.max():.1%}: {report}"
 
 
 def test_front_moves_monotonically(front: pd.DataFrame) -> None:
-    assert np.all(np.diff(front.Z) >= -1e-9)
+    assert np.all(np.diff(front.Znd) >= -1e-9)

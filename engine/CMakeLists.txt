@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.18)
+project(wcf_engine LANGUAGES CXX)
+
+# Release by default; -O3 only (no -march=native: the CI machine may differ).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+set(WCF_ENABLE_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO (if nvcc is found), ON, OFF")
+set_property(CACHE WCF_ENABLE_CUDA PROPERTY STRINGS AUTO ON OFF)
+
+find_package(OpenMP REQUIRED)
+
+add_library(wcf_core STATIC
+  src/core/run_config.cpp
+  src/core/solver.cpp
+  src/neighbour/cell_list.cpp
+  src/io/snapshot.cpp
+  src/io/run_log.cpp
+  src/backend/cpu/solver_cpu.cpp
+  src/app/simulation.cpp)
+target_include_directories(wcf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wcf_core PUBLIC OpenMP::OpenMP_CXX)
+target_compile_options(wcf_core PRIVATE -Wall -Wextra)
+
+# ---- CUDA backend (skeleton): sm_90
+set(WCF_HAVE_CUDA OFF)
+if(NOT WCF_ENABLE_CUDA STREQUAL "OFF")
+  if(NOT DEFINED CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    set(WCF_HAVE_CUDA ON)
+  elseif(WCF_ENABLE_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "WCF_ENABLE_CUDA=ON but no CUDA compiler was found")
+  endif()
+endif()
+if(WCF_HAVE_CUDA)
+  set(CMAKE_CUDA_ARCHITECTURES 90)
+  enable_language(CUDA)
+  set(CMAKE_CUDA_STANDARD 17)
+  set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+  set(CMAKE_CUDA_FLAGS_RELEASE "-O3 -DNDEBUG")
+  find_package(CUDAToolkit REQUIRED)
+  add_library(wcf_cuda STATIC src/backend/cuda/solver_cuda.cu)
+  set_target_properties(wcf_cuda PROPERTIES CUDA_ARCHITECTURES 90)
+  target_link_libraries(wcf_cuda PUBLIC wcf_core CUDA::cudart)
+  target_compile_definitions(wcf_cuda PUBLIC WCF_HAVE_CUDA=1)
+  message(STATUS "wcf-engine: CUDA backend (skeleton) enabled, sm_90, ${CMAKE_CUDA_COMPILER}")
+else()
+  message(STATUS "wcf-engine: CUDA backend disabled")
+endif()
+
+add_executable(wcf-engine src/app/main.cpp)
+target_link_libraries(wcf-engine PRIVATE wcf_core)
+if(WCF_HAVE_CUDA)
+  target_link_libraries(wcf-engine PRIVATE wcf_cuda)
+endif()
+
+# ---- tests
+enable_testing()
+find_package(GTest REQUIRED)
+set(WCF_TEST_SOURCES
+  tests/test_kernel.cpp
+  tests/test_cell_list.cpp
+  tests/test_eos.cpp
+  tests/test_timestep.cpp
+  tests/test_mdbc.cpp
+  tests/test_density_diffusion.cpp
+  tests/test_interaction.cpp
+  tests/test_snapshot.cpp
+  tests/test_run_config.cpp
+  tests/test_still_water.cpp
+  tests/test_run_case.cpp
+  tests/test_guards.cpp)
+if(WCF_HAVE_CUDA)
+  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp)
+endif()
+add_executable(wcf_engine_tests ${WCF_TEST_SOURCES})
+target_link_libraries(wcf_engine_tests PRIVATE wcf_core GTest::gtest GTest::gtest_main)
+if(WCF_HAVE_CUDA)
+  target_link_libraries(wcf_engine_tests PRIVATE wcf_cuda)
+endif()
+target_compile_definitions(wcf_engine_tests PRIVATE
+  WCF_ENGINE_EXE="$<TARGET_FILE:wcf-engine>")
+include(GoogleTest)
+gtest_discover_tests(wcf_engine_tests DISCOVERY_TIMEOUT 60)

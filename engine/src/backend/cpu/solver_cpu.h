@@ -1,0 +1,16 @@
+// CPU (OpenMP) backend: loops over particles calling the physics of src/physics/.
+#pragma once
+
+#include <memory>
+
+#include "core/particles.h"
+#include "core/run_config.h"
+#include "core/solver.h"
+
+namespace wcf {
+
+// Builds the CPU solver for the physics selected by `cfg` (EOS x density diffusion x
+// boundary, dispatched once here). Takes ownership of the initial particles.
+std::unique_ptr<Solver> make_cpu_solver(const RunConfig& cfg, ParticleSet particles);
+
+}  // namespace wcf

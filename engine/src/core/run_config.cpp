@@ -1,0 +1,242 @@
+#include "core/run_config.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace wcf {
+namespace {
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+struct Entry {
+  std::string value;
+  int line = 0;
+};
+
+class Reader {
+ public:
+  Reader(std::map<std::string, Entry> entries, std::string source)
+      : entries_(std::move(entries)), source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    const Entry& e = entries_.at(key);
+    throw InputError(source_ + ":" + std::to_string(e.line) + ": key '" + key + "': " + what +
+                     " (value '" + e.value + "')");
+  }
+
+  const std::string& str(const std::string& key) const { return entries_.at(key).value; }
+
+  double f64(const std::string& key) const {
+    const std::string& v = str(key);
+    errno = 0;
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || !std::isfinite(d))
+      fail(key, "expected a finite real number");
+    return d;
+  }
+
+  double positive(const std::string& key) const {
+    const double d = f64(key);
+    if (!(d > 0)) fail(key, "expected a value > 0");
+    return d;
+  }
+
+  double non_negative(const std::string& key) const {
+    const double d = f64(key);
+    if (d < 0) fail(key, "expected a value >= 0");
+    return d;
+  }
+
+  int integer(const std::string& key) const {
+    const std::string& v = str(key);
+    errno = 0;
+    char* end = nullptr;
+    const long l = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || l < -1000000 ||
+        l > 1000000)
+      fail(key, "expected an integer");
+    return static_cast<int>(l);
+  }
+
+  template <class E>
+  E choice(const std::string& key, const std::vector<std::pair<std::string, E>>& options) const {
+    const std::string& v = str(key);
+    std::string expected;
+    for (const auto& [name, val] : options) {
+      if (v == name) return val;
+      expected += (expected.empty() ? "" : " or ") + ("'" + name + "'");
+    }
+    fail(key, "expected " + expected);
+  }
+
+ private:
+  std::map<std::string, Entry> entries_;
+  std::string source_;
+};
+
+const std::vector<std::string> kSnapshotFieldNames = {"id", "type", "x",   "z", "vx",
+                                                      "vz", "rho",  "p", "gx", "gz"};
+
+}  // namespace
+
+const std::vector<std::string>& run_config_keys() {
+  static const std::vector<std::string> keys = {
+      "format",        "case_name",   "particles_file", "gravity",
+      "rho0",          "c0",          "eos",            "tait_gamma",
+      "dp",            "h",           "mass_fluid",     "mass_boundary",
+      "visc_alpha",    "density_diffusion", "delta",    "boundary",
+      "mdbc_det_min",  "cfl",         "still_water_level", "domain_xmin",
+      "domain_xmax",   "domain_zmin", "domain_zmax",    "rho_min",
+      "rho_max",       "t_end",       "dt_out",         "output_fields",
+      "threads",
+      // section 2.1: open boundaries and damping
+      "open_boundaries", "inlet_x",   "outlet_x",       "buffer_layers",
+      "inlet_file",    "current_file", "outlet_level",  "obc_det_min",
+      "damping",       "damping_x0",  "damping_x1",     "damping_beta",
+      "damping_components"};
+  return keys;
+}
+
+RunConfig parse_run_config(const std::string& text, const std::string& source) {
+  const auto& keys = run_config_keys();
+  std::map<std::string, Entry> entries;
+  std::istringstream in(text);
+  std::string raw;
+  int line_no = 0;
+  while (std::getline(in, raw)) {
+    ++line_no;
+    std::string line = raw;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.empty()) continue;
+    const auto eq = line.find('=');
+    const std::string where = source + ":" + std::to_string(line_no) + ": ";
+    if (eq == std::string::npos)
+      throw InputError(where + "expected 'key = value', got '" + trim(raw) + "'");
+    const std::string key = trim(line.substr(0, eq));
+    const std::string value = trim(line.substr(eq + 1));
+    if (key.empty()) throw InputError(where + "empty key in '" + trim(raw) + "'");
+    bool known = false;
+    for (const auto& k : keys) known = known || (k == key);
+    if (!known) throw InputError(where + "unknown key '" + key + "'");
+    auto it = entries.find(key);
+    if (it != entries.end())
+      throw InputError(where + "duplicate key '" + key + "' (first given on line " +
+                       std::to_string(it->second.line) + ")");
+    entries[key] = Entry{value, line_no};
+  }
+  for (const auto& k : keys) {
+    if (entries.find(k) == entries.end())
+      throw InputError(source + ": missing key '" + k + "'");
+  }
+
+  Reader r(entries, source);
+  RunConfig c;
+  c.format = r.str("format");
+  if (c.format != "wcf-run 1") r.fail("format", "expected 'wcf-run 1'");
+  c.case_name = r.str("case_name");
+  c.particles_file = r.str("particles_file");
+  if (c.particles_file.empty()) r.fail("particles_file", "expected a file name");
+  c.gravity = r.non_negative("gravity");
+  c.rho0 = r.positive("rho0");
+  c.c0 = r.positive("c0");
+  c.eos = r.choice<EosKind>("eos", {{"morris", EosKind::morris}, {"tait", EosKind::tait}});
+  c.tait_gamma = r.positive("tait_gamma");
+  c.dp = r.positive("dp");
+  c.h = r.positive("h");
+  c.mass_fluid = r.positive("mass_fluid");
+  c.mass_boundary = r.positive("mass_boundary");
+  c.visc_alpha = r.non_negative("visc_alpha");
+  c.density_diffusion = r.choice<DiffusionKind>(
+      "density_diffusion", {{"fourtakas", DiffusionKind::fourtakas}, {"none", DiffusionKind::none}});
+  c.delta = r.non_negative("delta");
+  c.boundary =
+      r.choice<BoundaryKind>("boundary", {{"mdbc", BoundaryKind::mdbc}, {"dbc", BoundaryKind::dbc}});
+  c.mdbc_det_min = r.non_negative("mdbc_det_min");
+  c.cfl = r.positive("cfl");
+  if (c.cfl > 1.0) r.fail("cfl", "expected 0 < cfl <= 1");
+  c.still_water_level = r.f64("still_water_level");
+  c.domain_xmin = r.f64("domain_xmin");
+  c.domain_xmax = r.f64("domain_xmax");
+  c.domain_zmin = r.f64("domain_zmin");
+  c.domain_zmax = r.f64("domain_zmax");
+  if (!(c.domain_xmax > c.domain_xmin)) r.fail("domain_xmax", "expected domain_xmax > domain_xmin");
+  if (!(c.domain_zmax > c.domain_zmin)) r.fail("domain_zmax", "expected domain_zmax > domain_zmin");
+  c.rho_min = r.positive("rho_min");
+  c.rho_max = r.positive("rho_max");
+  if (!(c.rho_min < c.rho0)) r.fail("rho_min", "expected rho_min < rho0");
+  if (!(c.rho_max > c.rho0)) r.fail("rho_max", "expected rho_max > rho0");
+  c.t_end = r.positive("t_end");
+  c.dt_out = r.positive("dt_out");
+  {
+    std::stringstream ss(r.str("output_fields"));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      item = trim(item);
+      bool ok = false;
+      for (const auto& f : kSnapshotFieldNames) ok = ok || (f == item);
+      if (!ok) r.fail("output_fields", "unknown field '" + item + "' (known: id, type, x, z, vx, vz, rho, p, gx, gz)");
+      bool dup = false;
+      for (const auto& f : c.output_fields) dup = dup || (f == item);
+      if (dup) r.fail("output_fields", "field '" + item + "' listed twice");
+      c.output_fields.push_back(item);
+    }
+  }
+  c.threads = r.integer("threads");
+  if (c.threads < 0) r.fail("threads", "expected an integer >= 0 (0 = all cores)");
+  if (c.boundary == BoundaryKind::mdbc && c.mdbc_det_min <= 0)
+    r.fail("mdbc_det_min", "expected a value > 0 when boundary = mdbc");
+
+  c.open_boundaries = r.choice<bool>("open_boundaries", {{"on", true}, {"off", false}});
+  c.inlet_x = r.f64("inlet_x");
+  c.outlet_x = r.f64("outlet_x");
+  c.buffer_layers = r.integer("buffer_layers");
+  auto optional_file = [&](const std::string& key) {
+    const std::string& v = r.str(key);
+    if (v.empty()) r.fail(key, "expected a file name or 'none'");
+    return v == "none" ? std::string() : v;
+  };
+  c.inlet_file = optional_file("inlet_file");
+  c.current_file = optional_file("current_file");
+  c.outlet_level = r.f64("outlet_level");
+  c.obc_det_min = r.non_negative("obc_det_min");
+  if (c.open_boundaries) {
+    if (!(c.outlet_x > c.inlet_x)) r.fail("outlet_x", "expected outlet_x > inlet_x");
+    if (c.buffer_layers < 1) r.fail("buffer_layers", "expected at least 1 layer");
+    if (!(c.outlet_level > 0)) r.fail("outlet_level", "expected a surface height > 0 (above the bed)");
+  }
+  c.damping = r.choice<bool>("damping", {{"on", true}, {"off", false}});
+  c.damping_x0 = r.f64("damping_x0");
+  c.damping_x1 = r.f64("damping_x1");
+  c.damping_beta = r.non_negative("damping_beta");
+  const std::string comps = r.choice<std::string>(
+      "damping_components", {{"xz", "xz"}, {"z", "z"}, {"x", "x"}});
+  c.damping_x = comps.find('x') != std::string::npos;
+  c.damping_z = comps.find('z') != std::string::npos;
+  if (c.damping && !(c.damping_x1 > c.damping_x0))
+    r.fail("damping_x1", "expected damping_x1 > damping_x0");
+  return c;
+}
+
+RunConfig read_run_config(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": cannot open the run configuration");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_run_config(ss.str(), path);
+}
+
+}  // namespace wcf

@@ -1,0 +1,68 @@
+// The resolved run configuration `run.conf` (format `wcf-run 1`, docs/formats.md section 2).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace wcf {
+
+// Bad input (configuration, particle file, command line): exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunConfig {
+  std::string format;
+  std::string case_name;
+  std::string particles_file;
+  double gravity = 0;
+  double rho0 = 0;
+  double c0 = 0;
+  EosKind eos = EosKind::morris;
+  double tait_gamma = 0;
+  double dp = 0;
+  double h = 0;
+  double mass_fluid = 0;
+  double mass_boundary = 0;
+  double visc_alpha = 0;
+  DiffusionKind density_diffusion = DiffusionKind::none;
+  double delta = 0;
+  BoundaryKind boundary = BoundaryKind::dbc;
+  double mdbc_det_min = 0;
+  double cfl = 0;
+  double still_water_level = 0;
+  double domain_xmin = 0, domain_xmax = 0, domain_zmin = 0, domain_zmax = 0;
+  double rho_min = 0, rho_max = 0;
+  double t_end = 0;
+  double dt_out = 0;
+  std::vector<std::string> output_fields;
+  int threads = 0;
+
+  // Open boundaries and damping (formats.md section 2.1).
+  bool open_boundaries = false;
+  double inlet_x = 0, outlet_x = 0;
+  int buffer_layers = 0;
+  std::string inlet_file;    // "" when none (still water imposed at the inlet)
+  std::string current_file;  // "" when none (zero velocity imposed at the outlet)
+  double outlet_level = 0;
+  double obc_det_min = 0;
+  bool damping = false;
+  double damping_x0 = 0, damping_x1 = 0, damping_beta = 0;
+  bool damping_x = false, damping_z = false;  // which velocity components are damped
+};
+
+// The keys a run.conf must hold, exactly once each.
+const std::vector<std::string>& run_config_keys();
+
+// Parse run.conf text. `source` names the file in error messages
+// ("FILE:LINE: key 'k': ..."). Throws InputError.
+RunConfig parse_run_config(const std::string& text, const std::string& source);
+
+// Read and parse a file. Throws InputError (also when the file cannot be read).
+RunConfig read_run_config(const std::string& path);
+
+}  // namespace wcf

@@ -1,0 +1,62 @@
+// Backend-independent solver interface: one virtual call per time step; everything inside a
+// step (the particle loops) is compiled for the physics selected at start.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/particles.h"
+#include "physics/guards.h"
+
+namespace wcf {
+
+// Forces of one evaluation at the current state (for tests and backend comparison).
+struct InteractionFields {
+  std::vector<float> ax, az, drho;  // per particle, in particles() order
+  std::vector<float> rho;           // densities used (boundary densities after mDBC)
+  std::uint64_t pairs = 0;
+  double mu_max = 0, acc_max = 0, c_max = 0;
+};
+
+// Where and when a run became unstable.
+struct Instability {
+  Fault fault = Fault::none;
+  std::uint32_t id = 0;
+  std::uint8_t type = 0;
+  double x = 0, z = 0;
+  float vx = 0, vz = 0, rho = 0;
+  double t = 0;           // simulated time at the end of the failing step
+  std::uint64_t step = 0; // step counter at the end of the failing step
+  double dt = 0;
+  std::string describe() const;
+};
+
+struct StepReport {
+  double dt = 0;           // step taken
+  double dt_cfl = 0;       // CFL step before clamping to dt_limit
+  std::uint64_t pairs = 0; // neighbour pairs evaluated (within 2h), both half steps
+  bool failed = false;
+  Instability instability;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  // Advance one step of at most dt_limit.
+  virtual StepReport step(double dt_limit) = 0;
+  // Current state (a device backend downloads it first).
+  virtual const ParticleSet& particles() = 0;
+  // Pressure from the EOS for every particle, in particles() order.
+  virtual void pressure(std::vector<float>& p) = 0;
+  // One force evaluation at the current state without advancing it.
+  virtual void evaluate_forces(InteractionFields& out) = 0;
+  virtual double time() const = 0;
+  virtual std::uint64_t step_count() const = 0;
+  virtual std::uint64_t created() const = 0;  // particles created so far (open boundaries)
+  virtual std::uint64_t removed() const = 0;  // particles removed so far
+  virtual std::string name() const = 0;
+};
+
+}  // namespace wcf

@@ -1,0 +1,53 @@
+#include "io/run_log.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace wcf {
+
+const char* log_csv_header() {
+  return "time,step,dt,n_fluid,n_boundary,n_inlet,n_outlet,wall_s,steps_per_s,"
+         "interactions_per_s,interactions,n_created,n_removed";
+}
+
+RunLog::RunLog(const std::string& out_dir)
+    : log_(out_dir + "/run.log", std::ios::trunc), csv_(out_dir + "/log.csv", std::ios::trunc) {
+  if (!log_ || !csv_) throw std::runtime_error("cannot create run.log/log.csv in '" + out_dir + "'");
+  csv_ << log_csv_header() << '\n';
+  csv_.flush();
+}
+
+void RunLog::message(const std::string& line) {
+  log_ << line << '\n';
+  log_.flush();
+}
+
+void RunLog::row(const LogRow& r) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "t = %.6f s  step %llu  dt = %.4e s  particles fluid %llu boundary %llu inlet "
+                "%llu outlet %llu  wall %.2f s  %.1f steps/s  %.3e interactions/s  created %llu "
+                "removed %llu",
+                r.time, static_cast<unsigned long long>(r.step), r.dt,
+                static_cast<unsigned long long>(r.n_fluid),
+                static_cast<unsigned long long>(r.n_boundary),
+                static_cast<unsigned long long>(r.n_inlet),
+                static_cast<unsigned long long>(r.n_outlet), r.wall_s, r.steps_per_s,
+                r.interactions_per_s, static_cast<unsigned long long>(r.n_created),
+                static_cast<unsigned long long>(r.n_removed));
+  log_ << buf << '\n';
+  log_.flush();
+  std::snprintf(buf, sizeof buf, "%.9g,%llu,%.9g,%llu,%llu,%llu,%llu,%.6f,%.6g,%.6g,%llu,%llu,%llu",
+                r.time, static_cast<unsigned long long>(r.step), r.dt,
+                static_cast<unsigned long long>(r.n_fluid),
+                static_cast<unsigned long long>(r.n_boundary),
+                static_cast<unsigned long long>(r.n_inlet),
+                static_cast<unsigned long long>(r.n_outlet), r.wall_s, r.steps_per_s,
+                r.interactions_per_s, static_cast<unsigned long long>(r.interactions),
+                static_cast<unsigned long long>(r.n_created),
+                static_cast<unsigned long long>(r.n_removed));
+  csv_ << buf << '\n';
+  csv_.flush();
+}
+
+}  // namespace wcf

@@ -1,0 +1,225 @@
+#include "io/snapshot.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <iterator>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "core/run_config.h"
+
+namespace wcf {
+namespace {
+
+constexpr char kMagic[8] = {'W', 'C', 'F', 'S', 'N', 'A', 'P', '\0'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderBytes = 88;
+constexpr std::size_t kEntryBytes = 32;
+enum Dtype : std::uint32_t { kU8 = 1, kU32 = 2, kF32 = 3, kF64 = 4 };
+
+std::size_t dtype_size(std::uint32_t d) {
+  switch (d) {
+    case kU8: return 1;
+    case kU32: return 4;
+    case kF32: return 4;
+    case kF64: return 8;
+    default: return 0;
+  }
+}
+
+// Expected dtype of each field of version 1.
+const std::map<std::string, std::uint32_t>& field_dtypes() {
+  static const std::map<std::string, std::uint32_t> m = {
+      {"id", kU32}, {"type", kU8}, {"x", kF64},  {"z", kF64},  {"vx", kF32},
+      {"vz", kF32}, {"rho", kF32}, {"p", kF32}, {"gx", kF32}, {"gz", kF32}};
+  return m;
+}
+
+std::size_t pad8(std::size_t v) { return (v + 7) & ~static_cast<std::size_t>(7); }
+
+template <class T>
+void put(std::vector<unsigned char>& buf, std::size_t off, T v) {
+  std::memcpy(buf.data() + off, &v, sizeof(T));
+}
+template <class T>
+T get(const std::vector<unsigned char>& buf, std::size_t off) {
+  T v;
+  std::memcpy(&v, buf.data() + off, sizeof(T));
+  return v;
+}
+
+const void* field_data(const ParticleSet& ps, const std::vector<float>* p, const std::string& n) {
+  if (n == "id") return ps.id.data();
+  if (n == "type") return ps.type.data();
+  if (n == "x") return ps.x.data();
+  if (n == "z") return ps.z.data();
+  if (n == "vx") return ps.vx.data();
+  if (n == "vz") return ps.vz.data();
+  if (n == "rho") return ps.rho.data();
+  if (n == "gx") return ps.gx.data();
+  if (n == "gz") return ps.gz.data();
+  if (n == "p") return p ? p->data() : nullptr;
+  return nullptr;
+}
+
+void* field_dest(ParticleSet& ps, std::vector<float>& p, const std::string& n) {
+  if (n == "id") return ps.id.data();
+  if (n == "type") return ps.type.data();
+  if (n == "x") return ps.x.data();
+  if (n == "z") return ps.z.data();
+  if (n == "vx") return ps.vx.data();
+  if (n == "vz") return ps.vz.data();
+  if (n == "rho") return ps.rho.data();
+  if (n == "gx") return ps.gx.data();
+  if (n == "gz") return ps.gz.data();
+  if (n == "p") return p.data();
+  return nullptr;
+}
+
+}  // namespace
+
+bool Snapshot::has(const std::string& name) const {
+  for (const auto& f : fields)
+    if (f == name) return true;
+  return false;
+}
+
+void write_snapshot(const std::string& path, const ParticleSet& ps, const std::vector<float>* p,
+                    const std::vector<std::string>& fields, double time, std::uint64_t step) {
+  std::vector<std::string> names = {"id", "type"};
+  for (const auto& f : fields) {
+    if (f == "id" || f == "type") continue;
+    if (field_dtypes().count(f) == 0)
+      throw std::runtime_error("write_snapshot: unknown field '" + f + "'");
+    names.push_back(f);
+  }
+  const std::size_t n = ps.size();
+  if (p == nullptr || p->size() != n) {
+    for (const auto& f : names)
+      if (f == "p") throw std::runtime_error("write_snapshot: field 'p' requested but not given");
+  }
+  const auto counts = ps.count_by_type();
+  const std::size_t table_end = kHeaderBytes + kEntryBytes * names.size();
+  std::vector<std::size_t> offsets;
+  std::size_t off = pad8(table_end);
+  for (const auto& f : names) {
+    offsets.push_back(off);
+    off = pad8(off + n * dtype_size(field_dtypes().at(f)));
+  }
+  const std::size_t file_bytes = off;
+
+  std::vector<unsigned char> head(pad8(table_end), 0);
+  std::memcpy(head.data(), kMagic, 8);
+  put<std::uint32_t>(head, 8, kVersion);
+  put<std::uint32_t>(head, 12, 2);
+  put<std::uint64_t>(head, 16, n);
+  put<std::uint64_t>(head, 24, counts[kFluid]);
+  put<std::uint64_t>(head, 32, counts[kBoundary]);
+  put<std::uint64_t>(head, 40, counts[kInlet]);
+  put<std::uint64_t>(head, 48, counts[kOutlet]);
+  put<double>(head, 56, time);
+  put<std::uint64_t>(head, 64, step);
+  put<std::uint64_t>(head, 72, file_bytes);
+  put<std::uint32_t>(head, 80, static_cast<std::uint32_t>(names.size()));
+  put<std::uint32_t>(head, 84, 0);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::size_t e = kHeaderBytes + kEntryBytes * i;
+    std::memcpy(head.data() + e, names[i].c_str(), std::min<std::size_t>(names[i].size(), 15));
+    put<std::uint32_t>(head, e + 16, field_dtypes().at(names[i]));
+    put<std::uint32_t>(head, e + 20, 1);
+    put<std::uint64_t>(head, e + 24, offsets[i]);
+  }
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write snapshot '" + tmp + "'");
+    out.write(reinterpret_cast<const char*>(head.data()), static_cast<std::streamsize>(head.size()));
+    const char zeros[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::size_t bytes = n * dtype_size(field_dtypes().at(names[i]));
+      out.write(static_cast<const char*>(field_data(ps, p, names[i])),
+                static_cast<std::streamsize>(bytes));
+      out.write(zeros, static_cast<std::streamsize>(pad8(bytes) - bytes));
+    }
+    out.flush();
+    if (!out) throw std::runtime_error("error writing snapshot '" + tmp + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+}
+
+Snapshot read_snapshot(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open particle file");
+  std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto fail = [&](const std::string& what) -> void { throw InputError(path + ": " + what); };
+  if (buf.size() < kHeaderBytes)
+    fail("file too short for a WCFSNAP header (" + std::to_string(buf.size()) + " bytes)");
+  if (std::memcmp(buf.data(), kMagic, 8) != 0) fail("bad magic (expected \"WCFSNAP\\0\")");
+  const auto version = get<std::uint32_t>(buf, 8);
+  if (version != kVersion) fail("unsupported version " + std::to_string(version) + " (expected 1)");
+  const auto ndim = get<std::uint32_t>(buf, 12);
+  if (ndim != 2) fail("ndim = " + std::to_string(ndim) + " (expected 2)");
+  const auto n = get<std::uint64_t>(buf, 16);
+  const std::uint64_t counts[4] = {get<std::uint64_t>(buf, 24), get<std::uint64_t>(buf, 32),
+                                   get<std::uint64_t>(buf, 40), get<std::uint64_t>(buf, 48)};
+  const auto file_bytes = get<std::uint64_t>(buf, 72);
+  if (file_bytes != buf.size())
+    fail("file_bytes = " + std::to_string(file_bytes) + " but the file has " +
+         std::to_string(buf.size()) + " bytes (truncated or corrupt)");
+  if (counts[0] + counts[1] + counts[2] + counts[3] != n)
+    fail("n = " + std::to_string(n) + " differs from the sum of the per-type counts");
+  const auto nfields = get<std::uint32_t>(buf, 80);
+  if (kHeaderBytes + std::uint64_t(kEntryBytes) * nfields > buf.size())
+    fail("field table (" + std::to_string(nfields) + " entries) runs past the end of the file");
+
+  Snapshot s;
+  s.time = get<double>(buf, 56);
+  s.step = get<std::uint64_t>(buf, 64);
+  s.particles.resize(n);
+  std::vector<float> p(n, 0.f);
+  for (std::uint32_t i = 0; i < nfields; ++i) {
+    const std::size_t e = kHeaderBytes + kEntryBytes * i;
+    char name_buf[17] = {0};
+    std::memcpy(name_buf, buf.data() + e, 16);
+    const std::string name(name_buf);
+    const std::string where = "field table entry " + std::to_string(i) + " ('" + name + "'): ";
+    const auto it = field_dtypes().find(name);
+    if (it == field_dtypes().end()) fail(where + "unknown field name");
+    if (s.has(name)) fail(where + "duplicate field");
+    const auto dtype = get<std::uint32_t>(buf, e + 16);
+    if (dtype != it->second)
+      fail(where + "dtype " + std::to_string(dtype) + ", expected " + std::to_string(it->second));
+    const auto comps = get<std::uint32_t>(buf, e + 20);
+    if (comps != 1) fail(where + "components = " + std::to_string(comps) + ", expected 1");
+    const auto off = get<std::uint64_t>(buf, e + 24);
+    const std::uint64_t bytes = n * dtype_size(dtype);
+    if (off % 8 != 0) fail(where + "offset " + std::to_string(off) + " is not a multiple of 8");
+    if (off < kHeaderBytes + kEntryBytes * nfields || off + bytes > buf.size())
+      fail(where + "array [" + std::to_string(off) + ", " + std::to_string(off + bytes) +
+           ") lies outside the data area");
+    std::memcpy(field_dest(s.particles, p, name), buf.data() + off, bytes);
+    s.fields.push_back(name);
+  }
+  if (s.has("p")) s.p = std::move(p);
+  if (s.has("type")) {
+    std::uint64_t c[4] = {0, 0, 0, 0};
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const auto t = s.particles.type[i];
+      if (t > 3) fail("particle " + std::to_string(i) + " has type " + std::to_string(t) + " (expected 0..3)");
+      ++c[t];
+    }
+    for (int t = 0; t < 4; ++t)
+      if (c[t] != counts[t])
+        fail("header count of type " + std::to_string(t) + " is " + std::to_string(counts[t]) +
+             " but the type array holds " + std::to_string(c[t]));
+  }
+  return s;
+}
+
+}  // namespace wcf

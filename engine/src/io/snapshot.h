@@ -1,0 +1,31 @@
+// Particle file / snapshot, format WCFSNAP version 1 (docs/formats.md, section 1).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/particles.h"
+
+namespace wcf {
+
+struct Snapshot {
+  double time = 0;
+  std::uint64_t step = 0;
+  ParticleSet particles;            // fields absent from the file are zero
+  std::vector<float> p;             // pressure if present, else empty
+  std::vector<std::string> fields;  // names present, in file order
+  bool has(const std::string& name) const;
+};
+
+// Write id, type and then `fields` (names of formats.md section 1; id/type are always
+// written, once). `p` must be given (size n) when "p" is requested. The file is written to
+// PATH.tmp and renamed to PATH, so a file present is complete. Throws std::runtime_error.
+void write_snapshot(const std::string& path, const ParticleSet& ps, const std::vector<float>* p,
+                    const std::vector<std::string>& fields, double time, std::uint64_t step);
+
+// Read and validate (magic, version, ndim, file size, field table, dtypes, type counts).
+// Throws InputError naming the file and what is wrong.
+Snapshot read_snapshot(const std::string& path);
+
+}  // namespace wcf

@@ -1,0 +1,78 @@
+// Equations of state. Morris, paper Eq. (12): P = c0^2 (rho - rho0).
+// Tait, paper Eq. (11) with a general exponent gamma (7 in the paper):
+//   P = B [ (rho/rho0)^gamma - 1 ],  B = c0^2 rho0 / gamma.
+// Speed of sound c = sqrt(dP/drho): Morris c = c0; Tait c = c0 (rho/rho0)^((gamma-1)/2).
+// Each EOS also gives the hydrostatic density difference used by the Fourtakas density
+// diffusion (Eq. 10), rho^H_ab = rho0 [ (1 + rho0 g z_ab / B)^(1/gamma) - 1 ], z_ab = z_a - z_b.
+#pragma once
+
+#include <cmath>
+
+#include "core/types.h"
+
+namespace wcf {
+
+struct EosMorris {
+  float rho0 = 1000.f;
+  float c0 = 1.f;
+  float c02 = 1.f;
+  float rho0_g_over_c02 = 0.f;  // rho0 g / c0^2 (hydrostatic density gradient)
+
+  static EosMorris make(double rho0, double c0, double g) {
+    EosMorris e;
+    e.rho0 = static_cast<float>(rho0);
+    e.c0 = static_cast<float>(c0);
+    e.c02 = static_cast<float>(c0 * c0);
+    e.rho0_g_over_c02 = static_cast<float>(rho0 * g / (c0 * c0));
+    return e;
+  }
+  WCF_HD float pressure(float rho) const { return c02 * (rho - rho0); }  // Eq. (12)
+  WCF_HD float density(float p) const { return rho0 + p / c02; }         // inverse of Eq. (12)
+  WCF_HD float sound_speed(float) const { return c0; }
+  // gamma = 1, B = c0^2 rho0: rho^H_ab = rho0 g z_ab / c0^2 (exact, linear).
+  WCF_HD float hydrostatic_density_difference(float z_ab) const { return rho0_g_over_c02 * z_ab; }
+};
+
+struct EosTait {
+  float rho0 = 1000.f;
+  float c0 = 1.f;
+  float gamma = 7.f;
+  float inv_gamma = 1.f / 7.f;
+  float half_gamma_m1 = 3.f;  // (gamma - 1) / 2
+  float b = 1.f;              // B = c0^2 rho0 / gamma
+  float rho0_g_over_b = 0.f;
+  float k1 = 0.f, k2 = 0.f, k3 = 0.f;  // series of (1+x)^(1/gamma) - 1 = k1 x + k2 x^2 + k3 x^3
+
+  static EosTait make(double rho0, double c0, double gamma, double g) {
+    EosTait e;
+    e.rho0 = static_cast<float>(rho0);
+    e.c0 = static_cast<float>(c0);
+    e.gamma = static_cast<float>(gamma);
+    e.inv_gamma = static_cast<float>(1.0 / gamma);
+    e.half_gamma_m1 = static_cast<float>(0.5 * (gamma - 1.0));
+    const double b = c0 * c0 * rho0 / gamma;
+    e.b = static_cast<float>(b);
+    e.rho0_g_over_b = static_cast<float>(rho0 * g / b);
+    const double n = 1.0 / gamma;
+    e.k1 = static_cast<float>(n);
+    e.k2 = static_cast<float>(n * (n - 1.0) / 2.0);
+    e.k3 = static_cast<float>(n * (n - 1.0) * (n - 2.0) / 6.0);
+    return e;
+  }
+  WCF_HD float pressure(float rho) const {  // Eq. (11)
+    return b * (powf(rho / rho0, gamma) - 1.f);
+  }
+  WCF_HD float density(float p) const { return rho0 * powf(1.f + p / b, inv_gamma); }
+  WCF_HD float sound_speed(float rho) const { return c0 * powf(rho / rho0, half_gamma_m1); }
+  // Evaluated per pair, so powf is avoided: for |x| = |rho0 g z_ab / B| <= 0.02 (always the
+  // case for z_ab <= 2h unless c0 is tiny) the cubic binomial series is exact to float
+  // precision (remainder < 1e-8 relative to rho0); beyond, powf.
+  WCF_HD float hydrostatic_density_difference(float z_ab) const {
+    const float x = rho0_g_over_b * z_ab;
+    if (x > -0.02f && x < 0.02f) return rho0 * x * (k1 + x * (k2 + x * k3));
+    const float base = 1.f + x;
+    return rho0 * (powf(base > 0.f ? base : 0.f, inv_gamma) - 1.f);
+  }
+};
+
+}  // namespace wcf

@@ -1,0 +1,48 @@
+// Instability detection, per particle (docs/engine.md): NaN/Inf in position, velocity or
+// density; density of a fluid-like particle outside [rho_min, rho_max]; a fluid-like particle
+// outside the domain box. The dt-collapse test (dt below kDtCollapseFraction * CFL h / c0)
+// is done by the solver on the whole step.
+#pragma once
+
+#include <cmath>
+
+#include "core/types.h"
+
+namespace wcf {
+
+constexpr double kDtCollapseFraction = 1e-3;
+
+enum class Fault : int { none = 0, not_finite = 1, density_range = 2, left_domain = 3, dt_collapse = 4 };
+
+inline const char* fault_name(Fault f) {
+  switch (f) {
+    case Fault::none: return "none";
+    case Fault::not_finite: return "non-finite position, velocity or density (NaN/Inf)";
+    case Fault::density_range: return "density outside [rho_min, rho_max]";
+    case Fault::left_domain: return "particle left the domain box";
+    case Fault::dt_collapse: return "time step collapsed";
+  }
+  return "?";
+}
+
+struct GuardLimits {
+  double xmin, xmax, zmin, zmax;
+  float rho_min, rho_max;
+};
+
+// Finite test that works on host and device (x - x is NaN for NaN and +-Inf).
+WCF_HD inline bool finite_value(double v) { return v - v == 0.0; }
+
+WCF_HD inline Fault check_particle(const GuardLimits& g, std::uint8_t type, double x, double z,
+                                   float vx, float vz, float rho) {
+  if (!(finite_value(x) && finite_value(z) && finite_value(vx) && finite_value(vz) &&
+        finite_value(rho)))
+    return Fault::not_finite;
+  if (is_fluid_like(type)) {
+    if (rho < g.rho_min || rho > g.rho_max) return Fault::density_range;
+    if (x < g.xmin || x > g.xmax || z < g.zmin || z > g.zmax) return Fault::left_domain;
+  }
+  return Fault::none;
+}
+
+}  // namespace wcf

@@ -1,0 +1,141 @@
+// Per-particle gathers over the neighbours (host and device): each particle sums the pair
+// terms of its neighbours; backends only loop over particles and store the results.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "core/types.h"
+#include "neighbour/cell_list.h"
+#include "physics/density_diffusion.h"
+#include "physics/mdbc.h"
+#include "physics/pair_interaction.h"
+#include "physics/physics_params.h"
+
+namespace wcf {
+
+// Raw SoA pointers to the state a force evaluation reads.
+struct ParticleView {
+  const std::uint8_t* type;
+  const double* x;
+  const double* z;
+  const float* vx;  // fixed boundary particles carry v = 0
+  const float* vz;
+  const float* rho;
+  const float* p;  // pressure from the EOS (computed before the gather)
+  const float* c;  // speed of sound from the EOS
+  const float* gx;
+  const float* gz;
+};
+
+struct InteractionResult {
+  float ax = 0.f, az = 0.f;  // dv/dt (Eq. 5, gravity included)
+  float drho = 0.f;          // drho/dt (Eq. 9)
+  float mu_max = 0.f;        // max_b |mu_ab| (for the time step)
+  std::uint32_t pairs = 0;   // neighbours within 2h
+};
+
+// Fluid-like particle a (types 0, 2, 3): momentum Eq. (5) with Eq. (6), continuity Eq. (9)
+// with density diffusion Eq. (10) between fluid-like particles only. Boundary neighbours
+// contribute pressure, viscosity (v_b = 0) and the continuity term.
+template <class Phys>
+WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleView& P,
+                                               const CellGridView& G, const Phys& ph) {
+  const double xa = P.x[a], za = P.z[a];
+  const float vxa = P.vx[a], vza = P.vz[a], rhoa = P.rho[a], pa = P.p[a], ca = P.c[a];
+  const float support2 = ph.kernel.support2;
+  float ax = 0.f, az = 0.f, dcont = 0.f, ddiff = 0.f, mu_max = 0.f;
+  std::uint32_t pairs = 0;
+  G.for_each_candidate(xa, za, [&](std::uint32_t b) {
+    if (b == a) return;
+    const float dx = static_cast<float>(xa - P.x[b]);
+    const float dz = static_cast<float>(za - P.z[b]);
+    const float r2 = dx * dx + dz * dz;
+    if (r2 >= support2) return;
+    ++pairs;
+    const std::uint8_t tb = P.type[b];
+    const float f = ph.kernel.grad_factor(sqrtf(r2));
+    const float mb = ph.mass[tb];
+    const float rhob = P.rho[b];
+    const float vr = (vxa - P.vx[b]) * dx + (vza - P.vz[b]) * dz;  // v_ab . r_ab
+    const float mu = ph.visc.mu(vr, r2);
+    const float amu = mu < 0.f ? -mu : mu;
+    mu_max = amu > mu_max ? amu : mu_max;
+    const float pi = ph.visc.pi(vr, mu, ca, P.c[b], rhoa, rhob);
+    const float coef = momentum_pair_coef(mb, pa, P.p[b], rhoa, rhob, pi, f);
+    ax -= coef * dx;
+    az -= coef * dz;
+    const float volb = mb / rhob;
+    dcont += continuity_pair(volb, vr, f);
+    if (is_fluid_like(tb)) ddiff += ph.ddt.term(ph.eos, ca, rhoa, rhob, dz, volb, f);
+  });
+  InteractionResult r;
+  r.ax = ax;
+  r.az = az - ph.gravity;
+  r.drho = rhoa * dcont + ddiff;
+  r.mu_max = mu_max;
+  r.pairs = pairs;
+  return r;
+}
+
+// DBC boundary particle a: continuity (Eq. 8) from its fluid-like neighbours, v_a = 0.
+template <class Phys>
+WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const ParticleView& P,
+                                                      const CellGridView& G, const Phys& ph) {
+  const double xa = P.x[a], za = P.z[a];
+  const float rhoa = P.rho[a];
+  const float support2 = ph.kernel.support2;
+  float dcont = 0.f;
+  std::uint32_t pairs = 0;
+  G.for_each_candidate(xa, za, [&](std::uint32_t b) {
+    const std::uint8_t tb = P.type[b];
+    if (!is_fluid_like(tb)) return;
+    const float dx = static_cast<float>(xa - P.x[b]);
+    const float dz = static_cast<float>(za - P.z[b]);
+    const float r2 = dx * dx + dz * dz;
+    if (r2 >= support2) return;
+    ++pairs;
+    const float f = ph.kernel.grad_factor(sqrtf(r2));
+    const float vr = -(P.vx[b] * dx + P.vz[b] * dz);  // (0 - v_b) . r_ab
+    dcont += continuity_pair(ph.mass[tb] / P.rho[b], vr, f);
+  });
+  InteractionResult r;
+  r.drho = rhoa * dcont;
+  r.pairs = pairs;
+  return r;
+}
+
+// mDBC sums at the ghost node of boundary particle a (fluid-like neighbours only).
+template <class Phys>
+WCF_HD inline MdbcSums mdbc_ghost_sums(std::uint32_t a, const ParticleView& P,
+                                       const CellGridView& G, const Phys& ph) {
+  const double xg = P.x[a] + P.gx[a];
+  const double zg = P.z[a] + P.gz[a];
+  const float support2 = ph.kernel.support2;
+  MdbcSums s;
+  G.for_each_candidate(xg, zg, [&](std::uint32_t b) {
+    const std::uint8_t tb = P.type[b];
+    if (!is_fluid_like(tb)) return;
+    const float dx = static_cast<float>(xg - P.x[b]);  // x_g - x_b
+    const float dz = static_cast<float>(zg - P.z[b]);
+    const float r2 = dx * dx + dz * dz;
+    if (r2 >= support2) return;
+    const float r = sqrtf(r2);
+    const float w = ph.kernel.w(r);
+    const float f = ph.kernel.grad_factor(r);
+    const float rhob = P.rho[b];
+    s.add(ph.mass[tb] / rhob, rhob, -dx, -dz, w, f * dx, f * dz);
+  });
+  return s;
+}
+
+// mDBC density of boundary particle a (clamped to >= rho0).
+template <class Phys>
+WCF_HD inline float mdbc_boundary_density(std::uint32_t a, const ParticleView& P,
+                                          const CellGridView& G, const Phys& ph) {
+  const MdbcSums s = mdbc_ghost_sums(a, P, G, ph);
+  const MdbcResult r = mdbc_extrapolate(s, -P.gx[a], -P.gz[a], ph.mdbc_det_min, ph.rho0);
+  return mdbc_clamp(r.rho, ph.rho0);
+}
+
+}  // namespace wcf

@@ -1,0 +1,84 @@
+// Modified dynamic boundary condition (mDBC, English et al. 2022; paper Section 2.2).
+// A boundary particle a has a ghost node g = r_a + (gx, gz) mirrored into the fluid. The
+// density at g comes from the fluid neighbours b of g by the first-order corrected kernel
+// interpolation (Liu & Liu 2006): with V_b = m_b / rho_b, d_b = r_b - r_g and
+// grad W = grad_g W(r_g - r_b) = F (r_g - r_b),
+//   [ sum V W      sum V dx W      sum V dz W    ] [rho_g   ]   [ sum V rho W    ]
+//   [ sum V dWx    sum V dx dWx    sum V dz dWx  ] [drho/dx ] = [ sum V rho dWx  ]
+//   [ sum V dWz    sum V dx dWz    sum V dz dWz  ] [drho/dz ]   [ sum V rho dWz  ]
+// Then rho_a = rho_g + (r_a - r_g) . grad rho (linear extrapolation back to the particle).
+// |det| < det_min: Shepard value sum V rho W / sum V W. No fluid neighbour: rho0.
+// The result is clamped to >= rho0 (no suction from walls; as DualSPHysics) by the caller
+// (mdbc_clamp) so the unclamped extrapolation can be tested.
+#pragma once
+
+#include <cmath>
+
+#include "core/types.h"
+
+namespace wcf {
+
+struct MdbcSums {
+  // Matrix A (row-major) and right-hand side b of the 3x3 system above.
+  float a[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  float b[3] = {0, 0, 0};
+  int n = 0;  // fluid neighbours of the ghost node
+
+  // Add fluid neighbour b: vol = m_b/rho_b, dx = x_b - x_g, dz = z_b - z_g,
+  // w = W(|r_g - r_b|), gwx, gwz = grad_g W components (F (x_g - x_b), F (z_g - z_b)).
+  WCF_HD void add(float vol, float rho_b, float dx, float dz, float w, float gwx, float gwz) {
+    const float vw = vol * w, vgx = vol * gwx, vgz = vol * gwz;
+    a[0] += vw;
+    a[1] += dx * vw;
+    a[2] += dz * vw;
+    a[3] += vgx;
+    a[4] += dx * vgx;
+    a[5] += dz * vgx;
+    a[6] += vgz;
+    a[7] += dx * vgz;
+    a[8] += dz * vgz;
+    b[0] += rho_b * vw;
+    b[1] += rho_b * vgx;
+    b[2] += rho_b * vgz;
+    ++n;
+  }
+};
+
+struct MdbcResult {
+  float rho = 0.f;
+  int mode = 0;  // 0 no fluid neighbour, 1 Shepard fallback, 2 first-order corrected
+};
+
+// Density at the boundary particle: (ox, oz) = r_a - r_g = -(gx, gz). Eq. of English et al.
+// (2022); 3x3 solve by Cramer's rule in double precision.
+WCF_HD inline MdbcResult mdbc_extrapolate(const MdbcSums& s, float ox, float oz, float det_min,
+                                          float rho_fallback) {
+  MdbcResult r;
+  if (s.n == 0 || !(s.a[0] > 0.f)) {
+    r.rho = rho_fallback;
+    r.mode = 0;
+    return r;
+  }
+  const double a0 = s.a[0], a1 = s.a[1], a2 = s.a[2], a3 = s.a[3], a4 = s.a[4], a5 = s.a[5],
+               a6 = s.a[6], a7 = s.a[7], a8 = s.a[8];
+  const double det = a0 * (a4 * a8 - a5 * a7) - a1 * (a3 * a8 - a5 * a6) + a2 * (a3 * a7 - a4 * a6);
+  if (fabs(det) < det_min) {
+    r.rho = s.b[0] / s.a[0];
+    r.mode = 1;
+    return r;
+  }
+  const double b0 = s.b[0], b1 = s.b[1], b2 = s.b[2];
+  const double inv = 1.0 / det;
+  // Cramer's rule: replace column k by b.
+  const double rho_g = (b0 * (a4 * a8 - a5 * a7) - a1 * (b1 * a8 - a5 * b2) + a2 * (b1 * a7 - a4 * b2)) * inv;
+  const double drdx = (a0 * (b1 * a8 - a5 * b2) - b0 * (a3 * a8 - a5 * a6) + a2 * (a3 * b2 - b1 * a6)) * inv;
+  const double drdz = (a0 * (a4 * b2 - b1 * a7) - a1 * (a3 * b2 - b1 * a6) + b0 * (a3 * a7 - a4 * a6)) * inv;
+  r.rho = static_cast<float>(rho_g + ox * drdx + oz * drdz);
+  r.mode = 2;
+  return r;
+}
+
+// Boundary density is not allowed below rho0 (prevents walls pulling fluid in).
+WCF_HD inline float mdbc_clamp(float rho, float rho0) { return rho < rho0 ? rho0 : rho; }
+
+}  // namespace wcf

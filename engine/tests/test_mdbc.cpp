@@ -1,0 +1,106 @@
+// mDBC (English et al. 2022): the first-order corrected ghost-node interpolation reproduces a
+// linear density field exactly at the boundary particle; fallbacks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "physics/mdbc.h"
+#include "physics_fixture.h"
+#include "test_util.h"
+
+using namespace wcf;
+
+namespace {
+
+double linear_field(double x, double z) { return 1000.0 + 40.0 * x - 25.0 * z; }
+
+// Fluid on a jittered lattice above z = 0 (and only there: the ghost node near the bed sees a
+// one-sided neighbourhood), boundary particles below the bed with mirrored ghost nodes.
+struct LinearSetup {
+  RunConfig cfg;
+  ParticleSet ps;
+  std::vector<std::uint32_t> boundary;
+  LinearSetup(double jitter) {
+    test::TankGeometry g;
+    g.length = 0.6;
+    g.depth = 0.3;
+    cfg = test::tank_config(g);
+    const double dp = g.dp;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-jitter * dp, jitter * dp);
+    std::uint32_t id = 0;
+    for (int j = 0; j < 15; ++j)
+      for (int i = 0; i < 30; ++i) {
+        const double x = (i + 0.5) * dp + u(rng), z = (j + 0.5) * dp + u(rng);
+        ps.push_back(id++, kFluid, x, z, 0.f, 0.f, float(linear_field(x, z)));
+      }
+    for (int k = 0; k < 4; ++k)
+      for (int i = 8; i < 22; i += 3) {
+        const double x = (i + 0.5) * dp, z = -(k + 0.5) * dp;
+        boundary.push_back(id);
+        ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, 1000.f, 0.f, float(-2.0 * z));
+      }
+  }
+};
+
+}  // namespace
+
+TEST(Mdbc, CorrectedExtrapolationReproducesLinearFieldExactly) {
+  for (double jitter : {0.0, 0.2}) {
+    LinearSetup s(jitter);
+    const auto ph = test::physics_of(s.cfg, EosMorris::make(1000, 20, 9.81), NoDensityDiffusion{});
+    test::PhysicsFixture<decltype(ph)> f(s.cfg, ph, s.ps);
+    for (std::uint32_t a : s.boundary) {
+      const MdbcSums sums = f.ghost_sums(a);
+      ASSERT_GT(sums.n, 10);
+      const MdbcResult r = mdbc_extrapolate(sums, -f.ps.gx[a], -f.ps.gz[a], 1e-3f, 1000.f);
+      ASSERT_EQ(r.mode, 2);
+      const double exact = linear_field(f.ps.x[a], f.ps.z[a]);
+      EXPECT_NEAR(r.rho, exact, 2e-3) << "boundary particle " << a << " jitter " << jitter;
+      // The zeroth-order (Shepard) value misses the gradient: the test can tell them apart.
+      const double shepard = sums.b[0] / sums.a[0];
+      EXPECT_GT(std::fabs(shepard - exact), 0.05);
+    }
+  }
+}
+
+TEST(Mdbc, FallbacksShepardAndNoNeighbour) {
+  LinearSetup s(0.0);
+  const auto ph = test::physics_of(s.cfg, EosMorris::make(1000, 20, 9.81), NoDensityDiffusion{});
+  test::PhysicsFixture<decltype(ph)> f(s.cfg, ph, s.ps);
+  const std::uint32_t a = s.boundary[0];
+  const MdbcSums sums = f.ghost_sums(a);
+  // determinant limit above any determinant: Shepard value
+  const MdbcResult shep = mdbc_extrapolate(sums, -f.ps.gx[a], -f.ps.gz[a], 1e30f, 1000.f);
+  EXPECT_EQ(shep.mode, 1);
+  EXPECT_FLOAT_EQ(shep.rho, sums.b[0] / sums.a[0]);
+  // no fluid neighbour: the fallback (rho0)
+  const MdbcResult none = mdbc_extrapolate(MdbcSums{}, 0.f, 0.f, 1e-3f, 1000.f);
+  EXPECT_EQ(none.mode, 0);
+  EXPECT_EQ(none.rho, 1000.f);
+  // clamp: boundary density never below rho0
+  EXPECT_EQ(mdbc_clamp(990.f, 1000.f), 1000.f);
+  EXPECT_EQ(mdbc_clamp(1004.f, 1000.f), 1004.f);
+}
+
+// Through the engine's gather (mdbc_boundary_density): hydrostatic fluid gives the
+// hydrostatic density extrapolated below the bed (a linear field for Morris).
+TEST(Mdbc, BoundaryDensityOfHydrostaticTank) {
+  test::TankGeometry g;
+  g.length = 0.6;
+  g.depth = 0.3;
+  RunConfig c = test::tank_config(g);
+  const auto ph = test::physics_of(c, EosMorris::make(c.rho0, c.c0, c.gravity), NoDensityDiffusion{});
+  test::PhysicsFixture<decltype(ph)> f(c, ph, test::still_water_tank(c, g));
+  int checked = 0;
+  for (std::uint32_t a = 0; a < f.ps.size(); ++a) {
+    if (f.ps.type[a] != kBoundary) continue;
+    const double x = f.ps.x[a], z = f.ps.z[a];
+    if (!(z < 0 && x > 0.15 && x < 0.45)) continue;  // bed away from the walls
+    const float rho = mdbc_boundary_density(a, f.view(), f.cells.view(), ph);
+    EXPECT_NEAR(rho, test::hydrostatic_rho(c, z), 2e-3) << "z = " << z;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}

@@ -1,0 +1,166 @@
+// End-to-end: case directory -> wcf-engine -> out/ (snapshots, run.log, log.csv), exit codes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/simulation.h"
+#include "io/snapshot.h"
+#include "test_util.h"
+
+using namespace wcf;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+void write_run_conf(const fs::path& dir, const RunConfig& c) {
+  std::ofstream f(dir / "run.conf");
+  f.precision(17);
+  f << "format = " << c.format << "\ncase_name = " << c.case_name
+    << "\nparticles_file = " << c.particles_file << "\ngravity = " << c.gravity
+    << "\nrho0 = " << c.rho0 << "\nc0 = " << c.c0
+    << "\neos = " << (c.eos == EosKind::morris ? "morris" : "tait")
+    << "\ntait_gamma = " << c.tait_gamma << "\ndp = " << c.dp << "\nh = " << c.h
+    << "\nmass_fluid = " << c.mass_fluid << "\nmass_boundary = " << c.mass_boundary
+    << "\nvisc_alpha = " << c.visc_alpha << "\ndensity_diffusion = "
+    << (c.density_diffusion == DiffusionKind::fourtakas ? "fourtakas" : "none")
+    << "\ndelta = " << c.delta << "\nboundary = " << (c.boundary == BoundaryKind::mdbc ? "mdbc" : "dbc")
+    << "\nmdbc_det_min = " << c.mdbc_det_min << "\ncfl = " << c.cfl
+    << "\nstill_water_level = " << c.still_water_level << "\ndomain_xmin = " << c.domain_xmin
+    << "\ndomain_xmax = " << c.domain_xmax << "\ndomain_zmin = " << c.domain_zmin
+    << "\ndomain_zmax = " << c.domain_zmax << "\nrho_min = " << c.rho_min
+    << "\nrho_max = " << c.rho_max << "\nt_end = " << c.t_end << "\ndt_out = " << c.dt_out
+    << "\noutput_fields = " << join(c.output_fields) << "\nthreads = " << c.threads
+    << "\nopen_boundaries = off\ninlet_x = 0\noutlet_x = 0\nbuffer_layers = 0\ninlet_file = none"
+    << "\ncurrent_file = none\noutlet_level = " << c.still_water_level << "\nobc_det_min = 0.001"
+    << "\ndamping = off\ndamping_x0 = 0\ndamping_x1 = 0\ndamping_beta = 10"
+    << "\ndamping_components = xz\n";
+}
+
+// A small tank case (0.4 m x 0.2 m) in a fresh directory.
+fs::path make_case(const std::string& name, RunConfig& c, ParticleSet& ps) {
+  const fs::path dir = fs::temp_directory_path() / ("wcf_case_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  test::TankGeometry g;
+  g.length = 0.4;
+  g.depth = 0.2;
+  g.wall_top = 0.3;
+  c = test::tank_config(g);
+  c.t_end = 0.05;
+  c.dt_out = 0.02;
+  c.output_fields = {"x", "z", "vx", "vz", "rho", "p"};
+  c.threads = 2;
+  ps = test::still_water_tank(c, g);
+  return dir;
+}
+
+void write_case(const fs::path& dir, const RunConfig& c, const ParticleSet& ps) {
+  write_run_conf(dir, c);
+  write_snapshot((dir / "particles.bin").string(), ps, nullptr,
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
+}
+
+std::vector<std::string> lines_of(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(f, l);) v.push_back(l);
+  return v;
+}
+
+}  // namespace
+
+TEST(RunCase, WritesSnapshotsAndLogs) {
+  RunConfig c;
+  ParticleSet ps;
+  const fs::path dir = make_case("ok", c, ps);
+  write_case(dir, c, ps);
+  std::ostringstream err;
+  ASSERT_EQ(run_case(dir.string(), RunOptions{}, err), kExitOk) << err.str();
+  // outputs at t = 0, 0.02, 0.04 (the step crossing each output time writes it)
+  for (int k = 0; k < 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "snap_%05d.bin", k);
+    const Snapshot s = read_snapshot((dir / "out" / name).string());
+    EXPECT_EQ(s.particles.size(), ps.size());
+    EXPECT_TRUE(s.has("p") && s.has("id") && s.has("type") && !s.has("gx"));
+    EXPECT_GE(s.time, 0.02 * k - 1e-12);
+    EXPECT_LT(s.time, 0.02 * k + 0.001);
+    EXPECT_EQ(s.particles.count_by_type(), ps.count_by_type());
+  }
+  EXPECT_FALSE(fs::exists(dir / "out" / "snap_00003.bin"));
+  const auto csv = lines_of(dir / "out" / "log.csv");
+  ASSERT_GE(csv.size(), 5u);  // header, t = 0, 0.02, 0.04, final (t_end)
+  EXPECT_EQ(csv[0].rfind("time,step,dt,n_fluid,n_boundary,n_inlet,n_outlet,wall_s,steps_per_s,"
+                         "interactions_per_s", 0), 0u);
+  EXPECT_EQ(csv.back().rfind("0.05,", 0), 0u) << csv.back();
+  const auto log = lines_of(dir / "out" / "run.log");
+  ASSERT_FALSE(log.empty());
+  EXPECT_NE(log.back().find("finished"), std::string::npos);
+}
+
+TEST(RunCase, InstabilityNamesParticleAndKeepsSnapshots) {
+  RunConfig c;
+  ParticleSet ps;
+  const fs::path dir = make_case("unstable", c, ps);
+  c.dt_out = 0.002;
+  c.t_end = 0.2;
+  // a lone fluid particle above the water thrown upwards at 30 m/s leaves the box
+  // (z > 0.8 m) after ~0.003 s, i.e. after the first output at 0.002 s
+  ps.push_back(999999, kFluid, 0.2, 0.7, 0.f, 30.f, 1000.f);
+  const std::size_t victim = ps.size() - 1;
+  write_case(dir, c, ps);
+  std::ostringstream err;
+  ASSERT_EQ(run_case(dir.string(), RunOptions{}, err), kExitInstability);
+  const std::string msg = err.str();
+  EXPECT_NE(msg.find("left the domain"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("particle id " + std::to_string(ps.id[victim]) + " (type 0)"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("step"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "snap_00000.bin"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "snap_00001.bin"));
+  const auto log = lines_of(dir / "out" / "run.log");
+  EXPECT_NE(log.back().find("instability"), std::string::npos);
+}
+
+TEST(RunCase, BadInputExitsWithTwo) {
+  RunConfig c;
+  ParticleSet ps;
+  const fs::path dir = make_case("bad", c, ps);
+  write_case(dir, c, ps);
+  {
+    std::ofstream f(dir / "run.conf", std::ios::app);
+    f << "bogus = 1\n";
+  }
+  std::ostringstream err;
+  EXPECT_EQ(run_case(dir.string(), RunOptions{}, err), kExitBadInput);
+  EXPECT_NE(err.str().find("run.conf:43: unknown key 'bogus'"), std::string::npos) << err.str();
+  // mDBC without ghost offsets in the particle file
+  write_run_conf(dir, c);
+  write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, 0, 0);
+  std::ostringstream err2;
+  EXPECT_EQ(run_case(dir.string(), RunOptions{}, err2), kExitBadInput);
+  EXPECT_NE(err2.str().find("'gx'"), std::string::npos) << err2.str();
+}
+
+TEST(RunCase, ExecutableHelpAndMaxSteps) {
+  EXPECT_EQ(std::system(WCF_ENGINE_EXE " --help > /dev/null"), 0);
+  EXPECT_NE(std::system(WCF_ENGINE_EXE " --frobnicate 2> /dev/null"), 0);
+  RunConfig c;
+  ParticleSet ps;
+  const fs::path dir = make_case("exe", c, ps);
+  write_case(dir, c, ps);
+  const std::string cmd = std::string(WCF_ENGINE_EXE) + " " + dir.string() + " --threads 1 --max-steps 5";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  const auto csv = lines_of(dir / "out" / "log.csv");
+  ASSERT_EQ(csv.size(), 3u);  // header, t = 0, after 5 steps
+  EXPECT_NE(csv.back().find(",5,"), std::string::npos) << csv.back();
+}

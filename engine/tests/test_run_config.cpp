@@ -1,0 +1,130 @@
+// run.conf parser: all keys required; unknown, duplicate, missing, unparsable -> file:line.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+
+#include "core/run_config.h"
+
+using namespace wcf;
+
+namespace {
+
+const char* kValid = R"(# resolved by gencase
+format = wcf-run 1
+case_name = still_water
+particles_file = particles.bin
+gravity = 9.81
+rho0 = 1000
+c0 = 22.1
+eos = morris
+tait_gamma = 7
+dp = 0.02
+h = 0.0424264
+mass_fluid = 0.4
+mass_boundary = 0.4
+visc_alpha = 0.01
+density_diffusion = fourtakas
+delta = 0.1
+boundary = mdbc
+mdbc_det_min = 0.001
+cfl = 0.2
+still_water_level = 0.5
+domain_xmin = -0.2
+domain_xmax = 2.2
+domain_zmin = -0.2
+domain_zmax = 1.0
+rho_min = 900
+rho_max = 1100   # trailing comment
+t_end = 2
+dt_out = 0.05
+output_fields = x, z, vx, vz, rho, p
+threads = 0
+open_boundaries = off
+inlet_x = 0
+outlet_x = 0
+buffer_layers = 0
+inlet_file = none
+current_file = none
+outlet_level = 0.5
+obc_det_min = 0.001
+damping = off
+damping_x0 = 0
+damping_x1 = 0
+damping_beta = 10
+damping_components = xz
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_run_config(text, "case/run.conf");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace_line(const std::string& text, const std::string& key, const std::string& line) {
+  const std::regex re("(^|\\n)" + key + " = [^\\n]*");
+  return std::regex_replace(text, re, "$1" + line, std::regex_constants::format_first_only);
+}
+
+}  // namespace
+
+TEST(RunConfig, ParsesValidFile) {
+  const RunConfig c = parse_run_config(kValid, "run.conf");
+  EXPECT_EQ(c.case_name, "still_water");
+  EXPECT_EQ(c.eos, EosKind::morris);
+  EXPECT_EQ(c.boundary, BoundaryKind::mdbc);
+  EXPECT_EQ(c.density_diffusion, DiffusionKind::fourtakas);
+  EXPECT_DOUBLE_EQ(c.h, 0.0424264);
+  EXPECT_DOUBLE_EQ(c.rho_max, 1100);
+  EXPECT_EQ(c.output_fields, (std::vector<std::string>{"x", "z", "vx", "vz", "rho", "p"}));
+  EXPECT_EQ(c.threads, 0);
+}
+
+TEST(RunConfig, RejectsMissingKey) {
+  const std::string t = replace_line(kValid, "cfl", "");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case/run.conf"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing key 'cfl'"), std::string::npos) << e;
+}
+
+TEST(RunConfig, RejectsUnknownKeyWithLine) {
+  const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
+  EXPECT_NE(e.find("case/run.conf:44:"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
+}
+
+TEST(RunConfig, RejectsDuplicateKeyWithLine) {
+  const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
+  EXPECT_NE(e.find("case/run.conf:44:"), std::string::npos) << e;
+  EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 19"), std::string::npos) << e;
+}
+
+TEST(RunConfig, RejectsUnparsableValuesWithLine) {
+  struct Case {
+    std::string key, line, expect;
+  };
+  const Case cases[] = {
+      {"gravity", "gravity = 9.81 m/s2", "case/run.conf:5: key 'gravity'"},
+      {"eos", "eos = ideal", "case/run.conf:8: key 'eos'"},
+      {"threads", "threads = two", "case/run.conf:30: key 'threads'"},
+      {"h", "h = -1", "case/run.conf:11: key 'h'"},
+      {"output_fields", "output_fields = x, pressure", "case/run.conf:29: key 'output_fields'"},
+      {"format", "format = wcf-run 2", "case/run.conf:2: key 'format'"},
+      {"rho_max", "rho_max = 990", "case/run.conf:26: key 'rho_max'"},
+      {"dt_out", "dt_out = nan", "case/run.conf:28: key 'dt_out'"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of(replace_line(kValid, c.key, c.line));
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
+  }
+  const std::string e = error_of(std::string(kValid) + "just text\n");
+  EXPECT_NE(e.find("case/run.conf:44:"), std::string::npos) << e;
+}
+
+TEST(RunConfig, MissingFileIsInputError) {
+  EXPECT_THROW(read_run_config("/nonexistent/run.conf"), InputError);
+}

@@ -1,0 +1,118 @@
+// WCFSNAP v1 snapshot write/read round trip and validation.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "core/run_config.h"
+#include "io/snapshot.h"
+
+using namespace wcf;
+namespace fs = std::filesystem;
+
+namespace {
+
+ParticleSet sample() {
+  ParticleSet ps;
+  ps.push_back(10, kFluid, 0.123456789012345, -1e-9, 0.5f, -0.25f, 1001.5f);
+  ps.push_back(3, kBoundary, -0.01, -0.02, 0.f, 0.f, 1000.f, 0.02f, 0.04f);
+  ps.push_back(77, kInlet, 1.0, 0.5, 0.3f, 0.f, 999.f);
+  ps.push_back(5, kOutlet, 2.0, 0.25, 0.1f, 0.2f, 1000.2f);
+  ps.push_back(6, kFluid, 3.0, 0.75, -0.1f, 0.f, 1000.7f);
+  return ps;
+}
+
+std::string tmp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("wcf_test_" + name)).string();
+}
+
+}  // namespace
+
+TEST(Snapshot, RoundTripAllFields) {
+  const ParticleSet ps = sample();
+  const std::vector<float> p = {1.f, 2.f, 3.f, 4.f, 5.f};
+  const std::string path = tmp_path("snap_all.bin");
+  write_snapshot(path, ps, &p, {"x", "z", "vx", "vz", "rho", "p", "gx", "gz"}, 1.25, 4321);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const Snapshot s = read_snapshot(path);
+  EXPECT_EQ(s.time, 1.25);
+  EXPECT_EQ(s.step, 4321u);
+  EXPECT_EQ(s.particles.id, ps.id);
+  EXPECT_EQ(s.particles.type, ps.type);
+  EXPECT_EQ(s.particles.x, ps.x);
+  EXPECT_EQ(s.particles.z, ps.z);
+  EXPECT_EQ(s.particles.vx, ps.vx);
+  EXPECT_EQ(s.particles.vz, ps.vz);
+  EXPECT_EQ(s.particles.rho, ps.rho);
+  EXPECT_EQ(s.particles.gx, ps.gx);
+  EXPECT_EQ(s.particles.gz, ps.gz);
+  EXPECT_EQ(s.p, p);
+  EXPECT_EQ(s.fields.size(), 10u);
+  // header layout (formats.md): n at 16, counts at 24..48, file_bytes at 72
+  std::ifstream f(path, std::ios::binary);
+  std::vector<char> buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::uint64_t n, nb, nbytes;
+  std::memcpy(&n, buf.data() + 16, 8);
+  std::memcpy(&nb, buf.data() + 32, 8);
+  std::memcpy(&nbytes, buf.data() + 72, 8);
+  EXPECT_EQ(n, 5u);
+  EXPECT_EQ(nb, 1u);
+  EXPECT_EQ(nbytes, buf.size());
+  EXPECT_EQ(std::string(buf.data(), 7), "WCFSNAP");
+  fs::remove(path);
+}
+
+TEST(Snapshot, SubsetOfFieldsAlwaysHasIdAndType) {
+  const ParticleSet ps = sample();
+  const std::string path = tmp_path("snap_sub.bin");
+  write_snapshot(path, ps, nullptr, {"rho", "x"}, 0.0, 0);
+  const Snapshot s = read_snapshot(path);
+  ASSERT_EQ(s.fields, (std::vector<std::string>{"id", "type", "rho", "x"}));
+  EXPECT_EQ(s.particles.rho, ps.rho);
+  EXPECT_TRUE(s.p.empty());
+  EXPECT_FALSE(s.has("z"));
+  EXPECT_THROW(write_snapshot(path, ps, nullptr, {"p"}, 0.0, 0), std::runtime_error);
+  EXPECT_THROW(write_snapshot(path, ps, nullptr, {"temperature"}, 0.0, 0), std::runtime_error);
+  fs::remove(path);
+}
+
+TEST(Snapshot, RejectsTruncatedAndCorruptFiles) {
+  const ParticleSet ps = sample();
+  const std::string path = tmp_path("snap_bad.bin");
+  write_snapshot(path, ps, nullptr, {"x", "z"}, 0.0, 0);
+  std::ifstream f(path, std::ios::binary);
+  std::vector<char> buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  f.close();
+  auto write = [&](const std::vector<char>& b) {
+    std::ofstream o(path, std::ios::binary | std::ios::trunc);
+    o.write(b.data(), b.size());
+  };
+  auto message_of = [&]() -> std::string {
+    try {
+      read_snapshot(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::vector<char> cut(buf.begin(), buf.end() - 8);
+  write(cut);
+  EXPECT_NE(message_of().find("truncated"), std::string::npos) << message_of();
+  std::vector<char> bad = buf;
+  bad[0] = 'X';
+  write(bad);
+  EXPECT_NE(message_of().find("magic"), std::string::npos);
+  bad = buf;
+  bad[88 + 2 * 32 + 16] = 3;  // dtype of field 'x' -> f32
+  write(bad);
+  EXPECT_NE(message_of().find("dtype"), std::string::npos) << message_of();
+  bad = buf;
+  bad[24] = 9;  // n_fluid wrong
+  write(bad);
+  EXPECT_NE(message_of().find("count"), std::string::npos) << message_of();
+  EXPECT_NE(message_of().find(path), std::string::npos);
+  fs::remove(path);
+}
