@@ -209,6 +209,7 @@ def case_from_root(root: etree._Element, name: str) -> tuple[C.CaseConfig, dict[
             sections["gauges"] = tuple(_gauge(g, name, i, origins) for i, g in enumerate(gauges))
         elif tag in C.SECTIONS:
             current = getattr(cfg, tag)
+            table_file = elem.attrib.pop("file", None) if tag == "current" else None
             values = _section_values(elem, tag, type(current), name, origins)
             if tag == "damping":
                 values["enabled"] = True
@@ -220,10 +221,40 @@ def case_from_root(root: etree._Element, name: str) -> tuple[C.CaseConfig, dict[
                     origins["current.table_z"] = origins["current.table_u"] = Origin(
                         f"{name}:{points[0].sourceline}", render_element(points[0])
                     )
+                if table_file is not None:
+                    elem.set("file", table_file)
+                    origin = Origin(f"{name}:{elem.sourceline}", render_element(elem, "file"))
+                    if points:
+                        raise CaseError("give the table as <point> elements or as a file, not both", origin)
+                    values["table_z"], values["table_u"] = _table_file(table_file, name, origin)
+                    origins["current.table_z"] = origins["current.table_u"] = origin
             sections[tag] = dataclasses.replace(current, **values)
         else:  # unreachable after schema validation
             raise CaseError("unknown element", origins[tag])
     return dataclasses.replace(cfg, **sections), origins
+
+
+MAX_TABLE_BYTES = 1 << 20  # a current profile is a few kilobytes
+
+
+def _table_file(rel: str, case_name: str, origin: Origin) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Read a tabulated current profile (CSV ``z,U``, theory frame) named by <current file="...">.
+    The path is relative to the case file and must stay inside its folder (a case file that travels
+    must not reach elsewhere on the reader's disk); monotonicity and range are checked on resolve."""
+    from gencase.theory.currents import CurrentProfileError, read_current_csv
+
+    rel_path = Path(rel)
+    if rel_path.is_absolute() or ".." in rel_path.parts or not rel:
+        raise CaseError(f"file {rel!r}: expected a path relative to the case file, inside its folder", origin)
+    path = Path(case_name).resolve().parent / rel_path
+    if not path.is_file():
+        raise CaseError(f"file {rel!r}: no such file ({path})", origin)
+    if path.stat().st_size > MAX_TABLE_BYTES:
+        raise CaseError(f"file {rel!r}: larger than {MAX_TABLE_BYTES} bytes", origin)
+    try:
+        return read_current_csv(path)  # checked against the depth on resolve
+    except (CurrentProfileError, ValueError) as e:
+        raise CaseError(f"file {rel!r}: {e}", origin) from None
 
 
 def _gauge(elem: etree._Element, name: str, index: int, origins: dict[str, Origin]) -> C.GaugeConfig:

@@ -167,6 +167,8 @@ def test_schema_matches_config_fields():
         attrs = {a.get("name") for a in elem.findall("./xs:complexType/xs:attribute", ns)}
         fields = set(field_hints(type(getattr(cfg, section))))
         fields -= {"enabled", "table_z", "table_u"}
+        if section == "current":
+            attrs -= {"file"}  # a table's source, read into table_z/table_u (test_current_file.py)
         assert attrs == fields, section
     assert xsd.find(".//xs:attribute[@default]", ns) is None  # no defaults in the schema
 

@@ -186,8 +186,17 @@ def validate_table(z_in: ArrayLike, u_in: ArrayLike, depth: float, source: str) 
 
 def load_current_table(path: pathlib.Path | str, depth: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Read a tabulated current profile from a CSV file with two columns ``z,U`` (theory frame, z in m
-    from -d to 0, U in m/s). Lines starting with '#' and one optional header line (non-numeric) are
-    skipped. Errors name the file and line. Returns (table_z, table_u) for CurrentSpec."""
+    from -d to 0, U in m/s) and check it against the depth. Lines starting with '#' and one optional
+    header line (non-numeric) are skipped. Errors name the file and line. Returns (table_z, table_u)
+    for CurrentSpec."""
+    zs, us = read_current_csv(path)
+    validate_table(zs, us, depth, source=str(path))
+    return zs, us
+
+
+def read_current_csv(path: pathlib.Path | str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The rows of a ``z,U`` CSV profile (see load_current_table), checked for form and for z
+    increasing, but not against a depth."""
     p = pathlib.Path(path)
     if not p.is_file():
         raise CurrentProfileError(f"{p}: current profile file not found")
@@ -214,5 +223,4 @@ def load_current_table(path: pathlib.Path | str, depth: float) -> tuple[tuple[fl
                     f"monotonically from the bed (-d) to the surface (0)")
             zs.append(zv)
             us.append(uv)
-    validate_table(zs, us, depth, source=str(p))
     return tuple(zs), tuple(us)
