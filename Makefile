@@ -44,6 +44,7 @@ test-engine: engine
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 test-python: venv engine
+	@bash scripts/install-test-deps
 	WCF_ENGINE=$(abspath $(ENGINE)) $(VPY) -m pytest -q tests $(PYTEST_ARGS)
 
 test: test-engine test-python

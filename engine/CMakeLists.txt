@@ -21,13 +21,14 @@ add_library(wcf_core STATIC
   src/neighbour/cell_list.cpp
   src/io/snapshot.cpp
   src/io/run_log.cpp
+  src/io/inlet_series.cpp
   src/backend/cpu/solver_cpu.cpp
   src/app/simulation.cpp)
 target_include_directories(wcf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wcf_core PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(wcf_core PRIVATE -Wall -Wextra)
 
-# ---- CUDA backend (skeleton): sm_90
+# ---- CUDA backend: sm_90 (the full time loop on one GPU, docs/performance.md)
 set(WCF_HAVE_CUDA OFF)
 if(NOT WCF_ENABLE_CUDA STREQUAL "OFF")
   if(NOT DEFINED CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
@@ -50,9 +51,17 @@ if(WCF_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)
   add_library(wcf_cuda STATIC src/backend/cuda/solver_cuda.cu)
   set_target_properties(wcf_cuda PROPERTIES CUDA_ARCHITECTURES 90)
+  target_compile_options(wcf_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xptxas=-warn-spills>)
   target_link_libraries(wcf_cuda PUBLIC wcf_core CUDA::cudart)
   target_compile_definitions(wcf_cuda PUBLIC WCF_HAVE_CUDA=1)
-  message(STATUS "wcf-engine: CUDA backend (skeleton) enabled, sm_90, ${CMAKE_CUDA_COMPILER}")
+  # The driver (src/app/simulation.cpp, in wcf_core) builds the CUDA solver for --backend
+  # cuda: wcf_core and wcf_cuda depend on each other (a cycle CMake allows for static libs).
+  target_compile_definitions(wcf_core PUBLIC WCF_HAVE_CUDA=1)
+  target_link_libraries(wcf_core PUBLIC wcf_cuda)
+  # GPU benchmark (scripts/bench-gpu)
+  add_executable(wcf-bench-gpu src/backend/cuda/bench_gpu.cpp)
+  target_link_libraries(wcf-bench-gpu PRIVATE wcf_cuda wcf_core)
+  message(STATUS "wcf-engine: CUDA backend enabled, sm_90, ${CMAKE_CUDA_COMPILER}")
 else()
   message(STATUS "wcf-engine: CUDA backend disabled")
 endif()
@@ -78,9 +87,13 @@ set(WCF_TEST_SOURCES
   tests/test_run_config.cpp
   tests/test_still_water.cpp
   tests/test_run_case.cpp
-  tests/test_guards.cpp)
+  tests/test_guards.cpp
+  tests/test_inlet_series.cpp
+  tests/test_damping.cpp
+  tests/test_open_boundary.cpp
+  tests/test_open_boundary_run.cpp)
 if(WCF_HAVE_CUDA)
-  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp)
+  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp)
 endif()
 add_executable(wcf_engine_tests ${WCF_TEST_SOURCES})
 target_link_libraries(wcf_engine_tests PRIVATE wcf_core GTest::gtest GTest::gtest_main)

@@ -30,7 +30,8 @@ void write_run_conf(const fs::path& dir, const RunConfig& c) {
     << "\neos = " << (c.eos == EosKind::morris ? "morris" : "tait")
     << "\ntait_gamma = " << c.tait_gamma << "\ndp = " << c.dp << "\nh = " << c.h
     << "\nmass_fluid = " << c.mass_fluid << "\nmass_boundary = " << c.mass_boundary
-    << "\nvisc_alpha = " << c.visc_alpha << "\ndensity_diffusion = "
+    << "\nvisc_alpha = " << c.visc_alpha << "\nvisc_boundary_factor = " << c.visc_boundary_factor
+    << "\ndensity_diffusion = "
     << (c.density_diffusion == DiffusionKind::fourtakas ? "fourtakas" : "none")
     << "\ndelta = " << c.delta << "\nboundary = " << (c.boundary == BoundaryKind::mdbc ? "mdbc" : "dbc")
     << "\nmdbc_det_min = " << c.mdbc_det_min << "\ncfl = " << c.cfl
@@ -142,7 +143,7 @@ TEST(RunCase, BadInputExitsWithTwo) {
   }
   std::ostringstream err;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err), kExitBadInput);
-  EXPECT_NE(err.str().find("run.conf:43: unknown key 'bogus'"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("run.conf:44: unknown key 'bogus'"), std::string::npos) << err.str();
   // mDBC without ghost offsets in the particle file
   write_run_conf(dir, c);
   write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, 0, 0);

@@ -53,6 +53,7 @@ damping_x0 = 0
 damping_x1 = 0
 damping_beta = 10
 damping_components = xz
+visc_boundary_factor = 1
 )";
 
 std::string error_of(const std::string& text) {
@@ -92,13 +93,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:44:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:45:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:44:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:45:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -122,7 +123,7 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:44:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:45:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {

@@ -56,6 +56,7 @@ class PhysicsConfig:
     """Solver options (paper section 2)."""
 
     visc_alpha: float = 0.01  # artificial viscosity alpha (Eq. 6)
+    visc_boundary_factor: float = 1.0  # alpha multiplier for fluid-boundary pairs (0: free-slip bed)
     density_diffusion: DiffusionKind = "fourtakas"  # Eqs. 9-10
     delta: float = 0.1  # density diffusion delta (Eq. 9)
     eos: EosKind = "morris"  # Eq. 12 (morris) or Eq. 11 (tait)

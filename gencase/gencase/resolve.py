@@ -95,6 +95,8 @@ def _check_constants_physics(case: ParsedCase) -> None:
         _require(case, "particles.boundary_layers", 1 <= p.boundary_layers <= 100,
                  "boundary_layers must be between 1 and 100")
     _require(case, "physics.visc_alpha", ph.visc_alpha >= 0, "visc_alpha must be >= 0")
+    _require(case, "physics.visc_boundary_factor", ph.visc_boundary_factor >= 0,
+             "visc_boundary_factor must be >= 0")
     _require(case, "physics.delta", ph.delta >= 0, "delta must be >= 0")
     _require(case, "physics.tait_gamma", ph.tait_gamma >= 1, "tait_gamma must be >= 1")
     _require(case, "physics.cfl", 0 < ph.cfl <= 1, "cfl must be in (0, 1]")

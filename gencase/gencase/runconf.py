@@ -10,7 +10,7 @@ from gencase.resolve import Resolved
 #: Every key of formats.md section 2, in the documented order.
 KEYS: tuple[str, ...] = (
     "format", "case_name", "particles_file", "gravity", "rho0", "c0", "eos", "tait_gamma", "dp", "h",
-    "mass_fluid", "mass_boundary", "visc_alpha", "density_diffusion", "delta", "boundary", "mdbc_det_min",
+    "mass_fluid", "mass_boundary", "visc_alpha", "visc_boundary_factor", "density_diffusion", "delta", "boundary", "mdbc_det_min",
     "cfl", "still_water_level", "domain_xmin", "domain_xmax", "domain_zmin", "domain_zmax",
     "rho_min", "rho_max", "t_end", "dt_out", "output_fields", "threads",
     # section 2.1: open boundaries and damping
@@ -45,6 +45,7 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
         "mass_fluid": _f(res.mass),
         "mass_boundary": _f(res.mass),
         "visc_alpha": _f(ph.visc_alpha),
+        "visc_boundary_factor": _f(ph.visc_boundary_factor),
         "density_diffusion": ph.density_diffusion,
         "delta": _f(ph.delta),
         "boundary": ph.boundary,

@@ -97,6 +97,59 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+PAPER_RMSE = Path(__file__).resolve().parents[2].parent / "shared" / "reference" / "paper_rmse.csv"
+
+
+def paper_values(case_name: str, table: Path = PAPER_RMSE) -> dict[str, float]:
+    """The published RMSE of the paper's test this case is (case names start 'testNN'), if any."""
+    import re
+
+    import pandas as pd
+
+    m = re.match(r"test(\d+)", case_name)
+    if not m or not table.is_file():
+        return {}
+    paper = pd.read_csv(table, comment="#", dtype={"test": str})
+    row = paper[paper["test"] == str(int(m.group(1)))]
+    if row.empty:
+        return {}
+    return {k: float(v) for k, v in row.iloc[0].items() if k != "test" and pd.notna(v)}
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    import pandas as pd
+
+    from .compare import case_document, compare_case
+
+    case_dir = Path(args.case_dir)
+    _case_snapshots(case_dir)
+    res = compare_case(case_dir)
+    out = Path(args.out) if args.out else case_dir / "compare"
+    out.mkdir(parents=True, exist_ok=True)
+    res["eta_series"].to_csv(out / "eta_series.csv", index=False, float_format="%.9g")
+    for comp in ("u", "w"):
+        if f"{comp}_profile" in res:
+            res[f"{comp}_profile"].to_csv(out / f"{comp}_profile.csv", index=False, float_format="%.9g")
+    name = case_document(case_dir).get("case_name", case_dir.name)
+    paper = paper_values(name)
+    rows = [{"quantity": q, "this_code": res[q], "paper": paper.get(q, float("nan"))}
+            for q in ("rmse_eta", "rmse_vx", "rmse_vz") if q in res]
+    table = pd.DataFrame(rows)
+    table["ratio"] = table["this_code"] / table["paper"]
+    table.to_csv(out / "rmse.csv", index=False, float_format="%.5g")
+    p = res["protocol"]
+    md = [f"# {name}: RMSE against linear theory (Eqs. 33-35)", "",
+          f"eta at x = {p.eta_x} m over [{p.eta_window[0]}, {p.eta_window[1]}] s"
+          + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
+             if p.profile_x is not None else ""), "",
+          "| quantity | this code | paper | ratio |", "|---|---|---|---|"]
+    md += [f"| {r.quantity} | {r.this_code:.4f} | {r.paper:.3f} | {r.ratio:.2f} |" for r in table.itertuples()]
+    (out / "rmse.md").write_text("\n".join(md) + "\n", encoding="utf-8")
+    print("\n".join(md))
+    print(f"wrote {out}")
+    return 0
+
+
 def cmd_info(args: argparse.Namespace) -> int:
     snap = read_snapshot(args.file)
     c = snap.counts
@@ -149,6 +202,16 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--csv", metavar="FILE.csv", help="gauge CSV (default CASE_DIR/gauges.csv)")
     pl.add_argument("--out", metavar="FILE.png", help="output image (default: the CSV name with .png)")
     pl.set_defaults(func=cmd_plot)
+
+    c = sub.add_parser("compare", help="RMSE of a wave case against theory (paper Eqs. 33-35)",
+                       description="Compare a wave case with the linear theory it was generated from: "
+                                   "eta time series at the paper's gauge and window, u and w profiles "
+                                   "at the focal point (focused groups), RMSE by Eqs. 33-35, beside "
+                                   "the paper's published values when the case is one of its tests. "
+                                   "Writes CSVs and rmse.md to OUT (default CASE_DIR/compare).")
+    c.add_argument("case_dir", metavar="CASE_DIR")
+    c.add_argument("--out", metavar="DIR", help="output directory (default CASE_DIR/compare)")
+    c.set_defaults(func=cmd_compare)
 
     i = sub.add_parser("info", help="print the header and field ranges of a snapshot file",
                        description="Validate a WCFSNAP file and print its header and field ranges.")

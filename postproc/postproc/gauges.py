@@ -178,13 +178,26 @@ def surface_elevation(source: Snapshot | FluidCloud, x: float, params: KernelPar
     return float(surface_profile(source, [x], params, method)[0])
 
 
-def velocity_at_points(source: Snapshot | FluidCloud, points: np.ndarray,
-                       params: KernelParams) -> tuple[np.ndarray, np.ndarray]:
-    """Shepard-interpolated (u, w) at each point (N x 2 array of x, z); NaN where no fluid within 2h.
+#: below this determinant of the normalised linear-fit matrix the velocity gauge falls back to Shepard
+LINEAR_FIT_DET_MIN = 1e-3
 
-    v(r) = sum_b V_b v_b W(r - r_b, h) / sum_b V_b W(r - r_b, h),  V_b = m_b / rho_b
-    (the SPH interpolant, Eq. 2, normalised so that a constant field is reproduced exactly).
+
+def velocity_at_points(source: Snapshot | FluidCloud, points: np.ndarray,
+                       params: KernelParams, correction: str = "linear") -> tuple[np.ndarray, np.ndarray]:
+    """Kernel-interpolated (u, w) at each point (N x 2 array of x, z); NaN where no fluid within 2h.
+
+    correction = "shepard": v(r) = sum_b V_b v_b W / sum_b V_b W,  V_b = m_b / rho_b (Eq. 2 normalised;
+    exact for a constant field, biased by a gradient where the support is one-sided, near the bed and
+    the surface).
+    correction = "linear" (default): first-order corrected interpolation, the kernel-weighted least
+    squares fit of v(r) ~ v0 + (r_b - r) . grad v over the neighbours, i.e. solve
+        sum_b V_b W [1, d_b] [1, d_b]^T (v0, grad v) = sum_b V_b W [1, d_b] v_b,  d_b = (r_b - r)/h,
+    and report v0. Exact for any linear field wherever the neighbours span two dimensions, so a
+    sheared current is read without bias next to the bed. Where the normalised matrix has
+    det < LINEAR_FIT_DET_MIN (too few or collinear neighbours) the point falls back to Shepard.
     """
+    if correction not in ("linear", "shepard"):
+        raise ValueError(f"correction must be 'linear' or 'shepard', got {correction!r}")
     cloud = _cloud(source, params)
     if cloud.vx is None or cloud.vz is None or cloud.rho is None:
         raise KeyError("velocity gauges need fields vx, vz and rho")
@@ -193,29 +206,51 @@ def velocity_at_points(source: Snapshot | FluidCloud, points: np.ndarray,
     w = np.full(len(pts), math.nan)
     for s in range(0, len(pts), _BATCH_POINTS):
         chunk = pts[s:s + _BATCH_POINTS]
+        n = len(chunk)
         i, j, r = _pairs(cloud, chunk, params.h)
         vw = cloud.mass / cloud.rho[j] * wendland_2d(r, params.h)
-        den = np.bincount(i, weights=vw, minlength=len(chunk))
-        num_u = np.bincount(i, weights=vw * cloud.vx[j], minlength=len(chunk))
-        num_w = np.bincount(i, weights=vw * cloud.vz[j], minlength=len(chunk))
+
+        def total(weights: np.ndarray) -> np.ndarray:
+            return np.bincount(i, weights=weights, minlength=n)
+
+        den = total(vw)
         ok = den > 0
-        u[s:s + len(chunk)][ok] = num_u[ok] / den[ok]
-        w[s:s + len(chunk)][ok] = num_w[ok] / den[ok]
+        su, sw = total(vw * cloud.vx[j]), total(vw * cloud.vz[j])
+        us, ws = np.full(n, math.nan), np.full(n, math.nan)
+        us[ok], ws[ok] = su[ok] / den[ok], sw[ok] / den[ok]
+        if correction == "linear" and ok.any():
+            dx = (cloud.x[j] - chunk[i, 0]) / params.h
+            dz = (cloud.z[j] - chunk[i, 1]) / params.h
+            m = np.empty((n, 3, 3))
+            basis = (np.ones_like(dx), dx, dz)
+            for a in range(3):
+                for b in range(a, 3):
+                    m[:, a, b] = m[:, b, a] = total(vw * basis[a] * basis[b])
+            rhs = np.stack([np.stack([total(vw * bas * f) for bas in basis], axis=1)
+                            for f in (cloud.vx[j], cloud.vz[j])], axis=2)  # (n, 3, 2)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                norm = np.where(ok, den, 1.0)[:, None, None]
+                fit = ok & (np.abs(np.linalg.det(m / norm)) >= LINEAR_FIT_DET_MIN)
+            if fit.any():
+                sol = np.linalg.solve(m[fit], rhs[fit])  # (k, 3, 2): value and gradient per field
+                us[fit], ws[fit] = sol[:, 0, 0], sol[:, 0, 1]
+        u[s:s + n], w[s:s + n] = us, ws
     return u, w
 
 
 def velocity_at(source: Snapshot | FluidCloud, x: float, z: float,
-                params: KernelParams) -> tuple[float, float]:
+                params: KernelParams, correction: str = "linear") -> tuple[float, float]:
     """Horizontal and vertical velocity (u, w) at (x, z) in the engine frame."""
-    u, w = velocity_at_points(source, np.array([[x, z]]), params)
+    u, w = velocity_at_points(source, np.array([[x, z]]), params, correction)
     return float(u[0]), float(w[0])
 
 
 def velocity_profile(source: Snapshot | FluidCloud, x: float, zs: Sequence[float] | np.ndarray,
-                     params: KernelParams) -> tuple[np.ndarray, np.ndarray]:
+                     params: KernelParams, correction: str = "linear") -> tuple[np.ndarray, np.ndarray]:
     """Velocity profiles u(z), w(z) on the vertical line at x."""
     zq = np.atleast_1d(np.asarray(zs, dtype=np.float64))
-    return velocity_at_points(source, np.column_stack([np.full(zq.shape, float(x)), zq]), params)
+    return velocity_at_points(source, np.column_stack([np.full(zq.shape, float(x)), zq]), params,
+                              correction)
 
 
 # ---------------------------------------------------------------- time series

@@ -13,7 +13,11 @@
 #endif
 
 #include "backend/cpu/solver_cpu.h"
+#ifdef WCF_HAVE_CUDA
+#include "backend/cuda/solver_cuda.h"  // --backend cuda (issue 5)
+#endif
 #include "core/solver.h"
+#include "io/inlet_series.h"
 #include "io/run_log.h"
 #include "io/snapshot.h"
 #include "physics/guards.h"
@@ -74,17 +78,27 @@ const char* name_of(BoundaryKind b) { return b == BoundaryKind::mdbc ? "mdbc" : 
 int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& err) {
   RunConfig cfg;
   ParticleSet ps;
+  OpenBoundaryInputs obc;
   const fs::path dir(case_dir);
   try {
     if (!fs::is_directory(dir)) throw InputError(case_dir + ": not a directory");
     cfg = read_run_config((dir / "run.conf").string());
     ps = load_particles(cfg, (dir / cfg.particles_file).string());
+    obc = read_open_boundary_inputs(cfg, case_dir);
     if (opt.backend != "cpu" && opt.backend != "cuda")
       throw InputError("--backend: expected 'cpu' or 'cuda', got '" + opt.backend + "'");
+#ifndef WCF_HAVE_CUDA
     if (opt.backend == "cuda")
       throw InputError(
-          "--backend cuda: the CUDA backend is a skeleton (device force kernel only, see "
-          "docs/engine.md); its time loop comes with a later issue. Use --backend cpu.");
+          "--backend cuda: this wcf-engine was built without the CUDA backend (no nvcc when "
+          "it was configured). Use --backend cpu.");
+#endif
+    if (opt.backend == "cuda" && (cfg.open_boundaries || cfg.damping))
+      throw InputError(
+          "--backend cuda: open boundaries and damping zones are not on the GPU yet (issue 5, "
+          "second part); this case has " +
+          std::string(cfg.open_boundaries ? "open_boundaries = on" : "damping = on") +
+          ". Use --backend cpu.");
   } catch (const InputError& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
     return kExitBadInput;
@@ -110,7 +124,15 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
         fs::remove(e.path());
     }
     log = std::make_unique<RunLog>(out.string());
-    solver = make_cpu_solver(cfg, std::move(ps));
+#ifdef WCF_HAVE_CUDA
+    if (opt.backend == "cuda") {  // look-ahead: batches of device steps between output times
+      cuda::CudaOptions co;
+      co.lookahead = true;
+      co.max_steps = opt.max_steps;
+      solver = cuda::make_cuda_solver(cfg, std::move(ps), co);
+    } else
+#endif
+      solver = make_cpu_solver(cfg, std::move(ps), obc);
   } catch (const InputError& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
     return kExitBadInput;
@@ -131,6 +153,25 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
                   name_of(cfg.density_diffusion), name_of(cfg.boundary), cfg.h, cfg.c0, cfg.cfl,
                   cfg.t_end, cfg.dt_out);
     log->message(buf);
+    if (cfg.open_boundaries) {
+      std::snprintf(buf, sizeof buf,
+                    "open boundaries: inlet x = %g m, outlet x = %g m, %d layers (W = %g m); inlet "
+                    "%s, current %s, outlet level %g m, obc_det_min %g; %zu inactive buffer "
+                    "particles (above the imposed surface), %llu created at start",
+                    cfg.inlet_x, cfg.outlet_x, cfg.buffer_layers, cfg.buffer_layers * cfg.dp,
+                    obc.has_inlet ? cfg.inlet_file.c_str() : "none (still water)",
+                    obc.has_current ? cfg.current_file.c_str() : "none (zero)", cfg.outlet_level,
+                    cfg.obc_det_min,
+                    static_cast<std::size_t>(solver->open_boundary_counters().n_inactive),
+                    static_cast<unsigned long long>(solver->created()));
+      log->message(buf);
+    }
+    if (cfg.damping) {
+      std::snprintf(buf, sizeof buf, "damping zone: x0 = %g m, x1 = %g m, beta = %g 1/s, components %s",
+                    cfg.damping_x0, cfg.damping_x1, cfg.damping_beta,
+                    cfg.damping_x ? (cfg.damping_z ? "xz" : "x") : "z");
+      log->message(buf);
+    }
   }
 
   using Clock = std::chrono::steady_clock;
@@ -160,6 +201,13 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     r.interactions = pairs_total;
     r.n_created = solver->created();
     r.n_removed = solver->removed();
+    const OpenBoundaryCounters oc = solver->open_boundary_counters();
+    r.n_inactive = oc.n_inactive;
+    r.mass_in_inlet = oc.mass_in[0];
+    r.mass_out_inlet = oc.mass_out[0];
+    r.mass_in_outlet = oc.mass_in[1];
+    r.mass_out_outlet = oc.mass_out[1];
+    r.mass_fluid = static_cast<double>(c[0]) * cfg.mass_fluid;
     log->row(r);
     wall_last = r.wall_s;
     steps_since = 0;

@@ -61,6 +61,24 @@ struct ParticleSet {
     gz.push_back(pgz);
   }
 
+  // Copy particle `from` over particle `to` (compaction).
+  void copy_within(std::size_t from, std::size_t to) {
+    id[to] = id[from];
+    type[to] = type[from];
+    x[to] = x[from];
+    z[to] = z[from];
+    vx[to] = vx[from];
+    vz[to] = vz[from];
+    rho[to] = rho[from];
+    gx[to] = gx[from];
+    gz[to] = gz[from];
+  }
+
+  // Append particle i of another set.
+  void append_from(const ParticleSet& o, std::size_t i) {
+    push_back(o.id[i], o.type[i], o.x[i], o.z[i], o.vx[i], o.vz[i], o.rho[i], o.gx[i], o.gz[i]);
+  }
+
   // Number of particles of each type.
   std::array<std::size_t, kNumTypes> count_by_type() const {
     std::array<std::size_t, kNumTypes> c{0, 0, 0, 0};

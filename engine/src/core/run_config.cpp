@@ -96,7 +96,7 @@ const std::vector<std::string>& run_config_keys() {
       "format",        "case_name",   "particles_file", "gravity",
       "rho0",          "c0",          "eos",            "tait_gamma",
       "dp",            "h",           "mass_fluid",     "mass_boundary",
-      "visc_alpha",    "density_diffusion", "delta",    "boundary",
+      "visc_alpha",    "visc_boundary_factor", "density_diffusion", "delta", "boundary",
       "mdbc_det_min",  "cfl",         "still_water_level", "domain_xmin",
       "domain_xmax",   "domain_zmin", "domain_zmax",    "rho_min",
       "rho_max",       "t_end",       "dt_out",         "output_fields",
@@ -160,6 +160,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.mass_fluid = r.positive("mass_fluid");
   c.mass_boundary = r.positive("mass_boundary");
   c.visc_alpha = r.non_negative("visc_alpha");
+  c.visc_boundary_factor = r.non_negative("visc_boundary_factor");
   c.density_diffusion = r.choice<DiffusionKind>(
       "density_diffusion", {{"fourtakas", DiffusionKind::fourtakas}, {"none", DiffusionKind::none}});
   c.delta = r.non_negative("delta");

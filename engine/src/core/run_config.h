@@ -29,6 +29,7 @@ struct RunConfig {
   double mass_fluid = 0;
   double mass_boundary = 0;
   double visc_alpha = 0;
+  double visc_boundary_factor = 1.0;  // alpha multiplier for fluid-boundary pairs
   DiffusionKind density_diffusion = DiffusionKind::none;
   double delta = 0;
   BoundaryKind boundary = BoundaryKind::dbc;

@@ -33,6 +33,15 @@ struct Instability {
   std::string describe() const;
 };
 
+// Open-boundary bookkeeping (docs/engine.md, "Open boundaries and damping"). Masses are
+// cumulative since t = 0, per unit width [kg/m]; index 0 the inlet, 1 the outlet.
+struct OpenBoundaryCounters {
+  std::uint64_t n_inactive = 0;     // inactive buffer particles now (held by the solver, above
+                                    // the imposed surface; not in particles())
+  double mass_in[2] = {0, 0};       // buffer particles that became fluid
+  double mass_out[2] = {0, 0};      // fluid that became buffer or was removed in a buffer
+};
+
 struct StepReport {
   double dt = 0;           // step taken
   double dt_cfl = 0;       // CFL step before clamping to dt_limit
@@ -56,6 +65,8 @@ class Solver {
   virtual std::uint64_t step_count() const = 0;
   virtual std::uint64_t created() const = 0;  // particles created so far (open boundaries)
   virtual std::uint64_t removed() const = 0;  // particles removed so far
+  // Open-boundary counters (zero for a backend or case without open boundaries).
+  virtual OpenBoundaryCounters open_boundary_counters() const { return {}; }
   virtual std::string name() const = 0;
 };
 

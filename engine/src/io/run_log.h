@@ -17,6 +17,11 @@ struct LogRow {
   double interactions_per_s = 0;  // neighbour pairs within 2h per second, same interval
   std::uint64_t interactions = 0; // cumulative neighbour pairs
   std::uint64_t n_created = 0, n_removed = 0;
+  // open boundaries (docs/engine.md "Open boundaries and damping"); masses in kg/m, cumulative
+  std::uint64_t n_inactive = 0;          // inactive buffer particles (not in snapshots)
+  double mass_in_inlet = 0, mass_out_inlet = 0;    // became fluid / stopped being fluid
+  double mass_in_outlet = 0, mass_out_outlet = 0;  // at the inlet / at the outlet
+  double mass_fluid = 0;                 // n_fluid * mass_fluid now
 };
 
 // log.csv column header (the order of LogRow).

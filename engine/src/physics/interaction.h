@@ -61,7 +61,8 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
     const float mu = ph.visc.mu(vr, r2);
     const float amu = mu < 0.f ? -mu : mu;
     mu_max = amu > mu_max ? amu : mu_max;
-    const float pi = ph.visc.pi(vr, mu, ca, P.c[b], rhoa, rhob);
+    const float pi = ph.visc.pi(vr, mu, ca, P.c[b], rhoa, rhob) *
+                     (is_fluid_like(tb) ? 1.f : ph.visc_boundary_factor);
     const float coef = momentum_pair_coef(mb, pa, P.p[b], rhoa, rhob, pi, f);
     ax -= coef * dx;
     az -= coef * dz;

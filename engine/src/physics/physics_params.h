@@ -28,6 +28,7 @@ struct Physics {
   float gravity;          // g, acting in -z
   float rho0;
   float mdbc_det_min;
+  float visc_boundary_factor;  // multiplies Pi_ab for fluid-boundary pairs (0: free slip)
 };
 
 template <class Eos, class Ddt, BoundaryKind BK>
@@ -44,6 +45,7 @@ Physics<Eos, Ddt, BK> make_physics(const RunConfig& c, const Eos& eos, const Ddt
   p.gravity = static_cast<float>(c.gravity);
   p.rho0 = static_cast<float>(c.rho0);
   p.mdbc_det_min = static_cast<float>(c.mdbc_det_min);
+  p.visc_boundary_factor = static_cast<float>(c.visc_boundary_factor);
   return p;
 }
 

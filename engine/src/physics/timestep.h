@@ -17,7 +17,8 @@ struct TimestepTerms {
   double c_max = 0;
 };
 
-inline double cfl_timestep(double cfl, double h, const TimestepTerms& t) {
+// WCF_HD: the CUDA backend reduces the step on the device with this same function.
+WCF_HD inline double cfl_timestep(double cfl, double h, const TimestepTerms& t) {
   const double dt_f = t.acc_max > 0 ? std::sqrt(h / t.acc_max) : INFINITY;
   const double dt_cv = h / (t.c_max + t.mu_max);
   return cfl * std::fmin(dt_f, dt_cv);

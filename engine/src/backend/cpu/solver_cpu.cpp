@@ -5,8 +5,10 @@
 #include <stdexcept>
 
 #include "neighbour/cell_list.h"
+#include "physics/damping.h"
 #include "physics/guards.h"
 #include "physics/interaction.h"
+#include "physics/open_boundary.h"
 #include "physics/physics_params.h"
 #include "physics/symplectic.h"
 #include "physics/timestep.h"
@@ -37,8 +39,8 @@ void parallel_permute(std::vector<T>& v, const std::vector<std::uint32_t>& order
 template <class Phys>
 class SolverCpu final : public Solver {
  public:
-  SolverCpu(const RunConfig& cfg, ParticleSet ps, const Phys& ph)
-      : cfg_(cfg), ps_(std::move(ps)), ph_(ph) {
+  SolverCpu(const RunConfig& cfg, ParticleSet ps, const Phys& ph, const OpenBoundaryInputs& obc)
+      : cfg_(cfg), ps_(std::move(ps)), ph_(ph), obc_in_(obc) {
     if (ps_.size() >= 0xffffffffull) throw InputError("too many particles for 32-bit indices");
     for (std::size_t i = 0; i < ps_.size(); ++i) {
       if (ps_.type[i] == kBoundary) {  // fixed boundary: v = 0 always
@@ -55,6 +57,14 @@ class SolverCpu final : public Solver {
     lim_.zmax = cfg.domain_zmax;
     lim_.rho_min = static_cast<float>(cfg.rho_min);
     lim_.rho_max = static_cast<float>(cfg.rho_max);
+    obc_ = cfg.open_boundaries;
+    if (obc_) setup_open_boundaries();
+    damping_on_ = cfg.damping;
+    damp_.x0 = cfg.damping_x0;
+    damp_.x1 = cfg.damping_x1;
+    damp_.beta = static_cast<float>(cfg.damping_beta);
+    damp_.damp_x = cfg.damping_x;
+    damp_.damp_z = cfg.damping_z;
     resize_work(ps_.size());
   }
 
@@ -64,7 +74,7 @@ class SolverCpu final : public Solver {
     const Index n = static_cast<Index>(ps_.size());
 
     // ---- predictor: forces at t^n (cell list built by manage_particles)
-    impose_buffer_conditions();
+    impose_buffer_conditions(t_, false);
     TimestepTerms tt;
     std::uint64_t pairs = 0;
     compute_forces(tt, pairs);
@@ -94,7 +104,7 @@ class SolverCpu final : public Solver {
 
     // ---- corrector: forces at t^{n+1/2}; cell list rebuilt (particles moved)
     cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
-    impose_buffer_conditions();
+    impose_buffer_conditions(t_ + 0.5 * dt, true);
     TimestepTerms tt2;
     compute_forces(tt2, pairs);
 #pragma omp parallel for schedule(static)
@@ -114,7 +124,8 @@ class SolverCpu final : public Solver {
       ps_.vz[a] = s.vz;
       ps_.rho[a] = s.rho;
     }
-    // (later issue: damping zones act on the velocities here)
+    if (damping_on_) apply_damping_zone(dt);  // Eqs. (31)-(32)
+    if (obc_) advance_inactive(t_ + 0.5 * dt, dt);
     t_ += dt;
     ++step_;
     rep.dt = dt;
@@ -134,7 +145,7 @@ class SolverCpu final : public Solver {
 
   void evaluate_forces(InteractionFields& out) override {
     cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
-    impose_buffer_conditions();
+    impose_buffer_conditions(t_, false);
     TimestepTerms tt;
     std::uint64_t pairs = 0;
     compute_forces(tt, pairs);
@@ -152,6 +163,11 @@ class SolverCpu final : public Solver {
   std::uint64_t step_count() const override { return step_; }
   std::uint64_t created() const override { return created_; }
   std::uint64_t removed() const override { return removed_; }
+  OpenBoundaryCounters open_boundary_counters() const override {
+    OpenBoundaryCounters c = counters_;
+    c.n_inactive = inactive_.size();
+    return c;
+  }
   std::string name() const override { return "cpu"; }
 
  private:
@@ -172,6 +188,7 @@ class SolverCpu final : public Solver {
   // they update created_/removed_, resize ps_ and call resize_work(). Then the particles are
   // binned and reordered by cell (cache locality; the order becomes the identity).
   void manage_particles() {
+    if (obc_) open_boundary_life_cycle();
     cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
     const auto& order = cells_.order();
     parallel_permute(ps_.id, order, s_u32_);
@@ -184,11 +201,236 @@ class SolverCpu final : public Solver {
     parallel_permute(ps_.gx, order, s_f32_);
     parallel_permute(ps_.gz, order, s_f32_);
     cells_.set_identity_order();
+    if (obc_) index_buffers();
   }
 
-  // Before each force evaluation: the place where buffer particles (types 2, 3) get their
-  // imposed or extrapolated velocity and density (a later issue). Now: treated as fluid.
-  void impose_buffer_conditions() {}
+  // ---------------------------------------------------------------- open boundaries
+  // (physics/open_boundary.h; docs/engine.md "Open boundaries and damping")
+
+  ObcState obc_state(double t) const {
+    ObcState s;
+    s.zone[0] = zones_[0];
+    s.zone[1] = zones_[1];
+    if (obc_in_.has_inlet) {
+      s.inlet = obc_in_.inlet.frame_at(t);
+    } else {  // still water imposed
+      s.inlet.n_sections = 1;
+      s.inlet.n_heights = 1;
+      s.inlet.x_sections[0] = 0.f;
+      s.inlet.zs[0] = static_cast<float>(cfg_.still_water_level);
+      s.inlet.u[0] = 0.f;
+    }
+    s.outlet_level = static_cast<float>(cfg_.outlet_level);
+    s.current = obc_in_.has_current ? obc_in_.current.table() : ProfileTable{};
+    s.det_min = static_cast<float>(cfg_.obc_det_min);
+    s.rho_min = static_cast<float>(cfg_.rho_min);
+    s.rho_max = static_cast<float>(cfg_.rho_max);
+    return s;
+  }
+
+  static bool is_buffer(std::uint8_t t) { return t == kInlet || t == kOutlet; }
+
+  float hydrostatic(float zs, double z) const {
+    return hydrostatic_density(ph_.eos, ph_.rho0, ph_.gravity, zs, static_cast<float>(z));
+  }
+
+  // At start: zone geometry, checks, the full lattice column of each buffer up to its highest
+  // surface + 2 dp (missing sites created), buffer particles above the surface made inactive.
+  void setup_open_boundaries() {
+    const double dp = cfg_.dp;
+    const double w = cfg_.buffer_layers * dp;
+    if (w < 2.0 * cfg_.h * (1.0 - 1e-9))
+      throw InputError("run.conf: buffer_layers = " + std::to_string(cfg_.buffer_layers) +
+                       ": buffer width buffer_layers*dp = " + std::to_string(w) +
+                       " m is less than the kernel support 2h = " + std::to_string(2.0 * cfg_.h) +
+                       " m (the fluid next to a buffer needs full kernel support)");
+    zones_[0] = BufferZone{cfg_.inlet_x, 1.0, w};
+    zones_[1] = BufferZone{cfg_.outlet_x, -1.0, w};
+    std::uint32_t max_id = 0;
+    const double tol = 1e-6 * w;
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+      max_id = std::max(max_id, ps_.id[i]);
+      if (!is_buffer(ps_.type[i])) continue;
+      const BufferZone& b = zones_[zone_of_type(ps_.type[i])];
+      const double s = buffer_depth(b, ps_.x[i]);
+      if (s < -tol || s > w + tol) {
+        const double lo = std::min(b.x_iface, b.x_iface - b.normal * w);
+        throw InputError("particle id " + std::to_string(ps_.id[i]) + " (type " +
+                         std::to_string(ps_.type[i]) + ") at x = " + std::to_string(ps_.x[i]) +
+                         " lies outside its buffer [" + std::to_string(lo) + ", " +
+                         std::to_string(lo + w) + "] (run.conf inlet_x/outlet_x, buffer_layers)");
+      }
+    }
+    next_id_ = static_cast<std::uint64_t>(max_id) + 1;
+    const ObcState st = obc_state(0.0);
+    const int layers = cfg_.buffer_layers;
+    for (int k = 0; k < 2; ++k) {
+      double ztop = k == 1 ? cfg_.outlet_level : cfg_.still_water_level;
+      if (k == 0 && obc_in_.has_inlet) ztop = std::max(ztop, obc_in_.inlet.max_surface());
+      ztop += 2.0 * dp;
+      const int nrow = static_cast<int>(std::floor(ztop / dp - 0.5)) + 1;
+      if (nrow <= 0) continue;
+      std::vector<char> occupied(static_cast<std::size_t>(layers) * nrow, 0);
+      const std::uint8_t t = type_of_zone(k);
+      for (std::size_t i = 0; i < ps_.size(); ++i) {
+        if (ps_.type[i] != t) continue;
+        const double s = buffer_depth(zones_[k], ps_.x[i]) / dp - 0.5;
+        const double r = ps_.z[i] / dp - 0.5;
+        const long kk = std::lround(s), j = std::lround(r);
+        if (kk >= 0 && kk < layers && j >= 0 && j < nrow && std::fabs(s - kk) < 0.25 &&
+            std::fabs(r - j) < 0.25)
+          occupied[kk * nrow + j] = 1;
+      }
+      for (int kk = 0; kk < layers; ++kk)
+        for (int j = 0; j < nrow; ++j) {
+          if (occupied[kk * nrow + j]) continue;
+          const double x = zones_[k].x_iface - zones_[k].normal * (kk + 0.5) * dp;
+          const double z = (j + 0.5) * dp;
+          ps_.push_back(new_id(), t, x, z, zone_velocity(st, k, x, z), 0.f,
+                        hydrostatic(zone_surface(st, k, x), z));
+          ++created_;
+        }
+    }
+    // Buffer particles at or above the imposed surface at t = 0 are inactive.
+    std::size_t w_idx = 0;
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+      const std::uint8_t t = ps_.type[i];
+      if (is_buffer(t) && !(ps_.z[i] < zone_surface(st, zone_of_type(t), ps_.x[i]))) {
+        inactive_.append_from(ps_, i);
+        continue;
+      }
+      ps_.copy_within(i, w_idx++);
+    }
+    ps_.resize(w_idx);
+    ps_.reserve(ps_.size() + ps_.size() / 8 + 1024);  // headroom: no reallocation per step
+    index_buffers();
+  }
+
+  std::uint32_t new_id() {
+    if (next_id_ > 0xffffffffull) throw std::runtime_error("particle ids exhausted (32 bits)");
+    return static_cast<std::uint32_t>(next_id_++);
+  }
+
+  // Indices of the (active) buffer particles, rebuilt after every reordering.
+  void index_buffers() {
+    buffer_idx_.clear();
+    for (std::size_t a = 0; a < ps_.size(); ++a)
+      if (is_buffer(ps_.type[a])) buffer_idx_.push_back(static_cast<std::uint32_t>(a));
+  }
+
+  // Between steps: the particle life cycle (obc_classify_active / obc_classify_inactive).
+  void open_boundary_life_cycle() {
+    const ObcState st = obc_state(t_);
+    const Index n = static_cast<Index>(ps_.size());
+    act_.resize(n);
+    Index changes = 0;
+#pragma omp parallel for schedule(static) reduction(+ : changes)
+    for (Index a = 0; a < n; ++a) {
+      const ObcDecision d = obc_classify_active(st, ps_.type[a], ps_.x[a], ps_.z[a]);
+      act_[a] = d;
+      if (d.action != kObcKeep) ++changes;
+    }
+    // Inactive particles: recycled at either end, activated below the surface.
+    pending_.resize(0);
+    std::size_t w = 0;
+    for (std::size_t r = 0; r < inactive_.size(); ++r) {
+      const ObcDecision d = obc_classify_inactive(st, inactive_.type[r], inactive_.x[r], inactive_.z[r]);
+      if (d.action == kObcWrap) {
+        inactive_.x[r] = obc_wrapped_x(zones_[d.zone], inactive_.x[r]);
+      } else if (d.action == kObcActivate) {
+        inactive_.vx[r] = zone_velocity(st, d.zone, inactive_.x[r], inactive_.z[r]);
+        inactive_.vz[r] = 0.f;
+        inactive_.rho[r] = hydrostatic(zone_surface(st, d.zone, inactive_.x[r]), inactive_.z[r]);
+        pending_.append_from(inactive_, r);
+        continue;
+      }
+      inactive_.copy_within(r, w++);
+    }
+    inactive_.resize(w);
+    if (changes == 0 && pending_.size() == 0) return;
+    const double m = cfg_.mass_fluid;
+    w = 0;
+    for (Index a = 0; a < n; ++a) {
+      const ObcDecision d = act_[a];
+      const int k = d.zone;
+      switch (d.action) {
+        case kObcToFluid: {
+          // the particle becomes fluid; a new buffer particle takes its place at the back
+          ps_.type[a] = kFluid;
+          counters_.mass_in[k] += m;
+          const double xn = ps_.x[a] - zones_[k].normal * zones_[k].width;
+          const double zn = ps_.z[a];
+          ParticleSet& dst = zn < zone_surface(st, k, xn) ? pending_ : inactive_;
+          dst.push_back(new_id(), type_of_zone(k), xn, zn, zone_velocity(st, k, xn, zn), 0.f,
+                        ps_.rho[a]);
+          ++created_;
+          break;
+        }
+        case kObcToBuffer:
+          ps_.type[a] = type_of_zone(k);
+          ps_.vx[a] = zone_velocity(st, k, ps_.x[a], ps_.z[a]);
+          ps_.vz[a] = 0.f;
+          counters_.mass_out[k] += m;
+          break;
+        case kObcRemove:
+          if (ps_.type[a] == kFluid) counters_.mass_out[k] += m;
+          ++removed_;
+          continue;
+        case kObcDeactivate:
+          inactive_.append_from(ps_, a);
+          continue;
+        default:
+          break;
+      }
+      if (static_cast<Index>(w) != a) ps_.copy_within(a, w);
+      ++w;
+    }
+    ps_.resize(w);
+    for (std::size_t i = 0; i < pending_.size(); ++i) ps_.append_from(pending_, i);
+    resize_work(ps_.size());
+  }
+
+  // Before each force evaluation: imposed velocity (vz = 0) and extrapolated density of every
+  // active buffer particle at time t. The density reads fluid (type 0) neighbours only, so
+  // the buffer values can be written in place. In the corrector the imposed velocity is also
+  // the velocity of the step (midpoint rule for the buffer positions: x^{n+1} = x^n + dt u).
+  void impose_buffer_conditions(double t, bool corrector) {
+    if (!obc_) return;
+    const ObcState st = obc_state(t);
+    const ParticleView P = view();
+    const CellGridView G = cells_.view();
+    const Index nb = static_cast<Index>(buffer_idx_.size());
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < nb; ++i) {
+      const std::uint32_t a = buffer_idx_[i];
+      const BufferImposed r = buffer_impose(a, st, P, G, ph_);
+      ps_.vx[a] = r.vx;
+      ps_.vz[a] = r.vz;
+      ps_.rho[a] = r.rho;
+      if (corrector) {
+        vx0_[a] = r.vx;
+        vz0_[a] = r.vz;
+        rho0_[a] = r.rho;
+      }
+    }
+  }
+
+  // Inactive particles move with the imposed velocity too (midpoint time).
+  void advance_inactive(double t_mid, double dt) {
+    if (inactive_.size() == 0) return;
+    const ObcState st = obc_state(t_mid);
+    for (std::size_t r = 0; r < inactive_.size(); ++r)
+      inactive_.x[r] += dt * zone_velocity(st, zone_of_type(inactive_.type[r]), inactive_.x[r],
+                                           inactive_.z[r]);
+  }
+
+  // Eqs. (31)-(32) on fluid particles after the step.
+  void apply_damping_zone(double dt) {
+    const Index n = static_cast<Index>(ps_.size());
+#pragma omp parallel for schedule(static)
+    for (Index a = 0; a < n; ++a)
+      if (ps_.type[a] == kFluid) apply_damping(damp_, ps_.x[a], dt, ps_.vx[a], ps_.vz[a]);
+  }
 
   // EOS, mDBC boundary densities, then the gather over neighbours.
   void compute_forces(TimestepTerms& tt, std::uint64_t& pairs_total) {
@@ -213,21 +455,32 @@ class SolverCpu final : public Solver {
     }
     std::uint64_t pairs = 0;
     float mu_max = 0.f, acc2_max = 0.f;
+    const bool obc = obc_;
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : pairs) \
     reduction(max : mu_max, acc2_max)
     for (Index a = 0; a < n; ++a) {
       const auto ua = static_cast<std::uint32_t>(a);
-      if (ps_.type[a] == kBoundary) {
-        ax_[a] = 0.f;
-        az_[a] = 0.f;
-        if constexpr (Phys::boundary == BoundaryKind::dbc) {
-          const InteractionResult r = interact_boundary_dbc(ua, P, G, ph_);
-          drho_[a] = r.drho;
-          pairs += r.pairs;
-        } else {
-          drho_[a] = 0.f;
+      const std::uint8_t ta = ps_.type[a];
+      if (ta != kFluid) {  // (one test for fluid particles, as before open boundaries)
+        if (ta == kBoundary) {
+          ax_[a] = 0.f;
+          az_[a] = 0.f;
+          if constexpr (Phys::boundary == BoundaryKind::dbc) {
+            const InteractionResult r = interact_boundary_dbc(ua, P, G, ph_);
+            drho_[a] = r.drho;
+            pairs += r.pairs;
+          } else {
+            drho_[a] = 0.f;
+          }
+          continue;
         }
-        continue;
+        if (obc) {  // buffer particle: imposed motion, no forces
+          ax_[a] = 0.f;
+          az_[a] = 0.f;
+          drho_[a] = 0.f;
+          continue;
+        }
+        // open_boundaries = off: buffer particles are ordinary fluid
       }
       const InteractionResult r = interact_fluid(ua, P, G, ph_);
       ax_[a] = r.ax;
@@ -309,6 +562,17 @@ class SolverCpu final : public Solver {
   double t_ = 0;
   std::uint64_t step_ = 0;
   std::uint64_t created_ = 0, removed_ = 0;
+  // open boundaries and damping
+  OpenBoundaryInputs obc_in_;
+  bool obc_ = false, damping_on_ = false;
+  BufferZone zones_[2];
+  DampingZone damp_;
+  ParticleSet inactive_;  // inactive buffer particles (above the imposed surface)
+  ParticleSet pending_;   // scratch: particles joining the active set
+  std::vector<std::uint32_t> buffer_idx_;
+  std::vector<ObcDecision> act_;
+  std::uint64_t next_id_ = 0;
+  OpenBoundaryCounters counters_;
   // state at t^n (symplectic scheme) and per-evaluation work arrays
   std::vector<double> x0_, z0_;
   std::vector<float> vx0_, vz0_, rho0_, p_, c_, ax_, az_, drho_;
@@ -321,11 +585,12 @@ class SolverCpu final : public Solver {
 
 }  // namespace
 
-std::unique_ptr<Solver> make_cpu_solver(const RunConfig& cfg, ParticleSet particles) {
+std::unique_ptr<Solver> make_cpu_solver(const RunConfig& cfg, ParticleSet particles,
+                                        const OpenBoundaryInputs& obc) {
   std::unique_ptr<Solver> solver;
   dispatch_physics(cfg, [&](const auto& ph) {
     using Phys = std::decay_t<decltype(ph)>;
-    solver = std::make_unique<SolverCpu<Phys>>(cfg, std::move(particles), ph);
+    solver = std::make_unique<SolverCpu<Phys>>(cfg, std::move(particles), ph, obc);
   });
   return solver;
 }

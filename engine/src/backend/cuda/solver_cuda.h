@@ -1,8 +1,14 @@
-// CUDA backend (skeleton). Host-side API, includable without CUDA. The device code is in
-// solver_cuda.cu and runs the same physics functions (src/physics/) as the CPU backend.
-// Now: structure-of-arrays allocation on the device, upload, and one force evaluation
-// (EOS, mDBC boundary density, interaction gather). A later issue adds the time loop.
+// CUDA backend (sm_90). Host-side API, includable without CUDA. The device code is in
+// solver_cuda.cu and runs the same physics functions (src/physics/) as the CPU backend:
+// mDBC/DBC boundary density, EOS, the interaction gathers, the CFL step, the symplectic
+// predictor/corrector and the instability guards. See docs/performance.md for the design
+// (device radix sort by cell, one CUDA graph per step, dt reduced on the device, batches of
+// steps between output times) and the measured figures.
 #pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "core/particles.h"
 #include "core/run_config.h"
@@ -14,9 +20,63 @@ namespace cuda {
 // True when a CUDA device can be used.
 bool device_available();
 
-// One force evaluation on the device at the given state (neighbour cells binned on the
-// host). Results in the order of `ps`. Throws std::runtime_error on CUDA errors.
+// Name of device 0 ("" when none).
+std::string device_name();
+
+struct CudaOptions {
+  // Look-ahead (the driver's mode): step() runs a batch of steps on the device, up to the
+  // step that reaches the next output time k*dt_out (the driver's rule), t_end, max_steps, an
+  // instability or max_batch steps, with no host round trip in between, and then hands the
+  // steps' reports back one per call. The caller must pass dt_limit = t_end - time() and may
+  // read particles()/pressure() only when no report is pending (pending() == 0), which holds
+  // at every output time, at the end and after an instability. Off: one step per call, any
+  // dt_limit, state readable after every step (tests).
+  bool lookahead = false;
+  long long max_steps = -1;  // look-ahead only: never run past this step count (-1: none)
+  int max_batch = 2048;      // look-ahead only: steps per batch at most
+  // Threads per particle in the gather: 1, 3 (one per row of the 3x3 cell stencil, partial
+  // sums added in shared memory) or 0 = by size (3 below 2 M particles).
+  int gather = 0;
+};
+
+// Builds the CUDA solver for the physics selected by `cfg`. Throws std::runtime_error on
+// CUDA errors (no device, out of memory) and InputError like the CPU solver.
+std::unique_ptr<Solver> make_cuda_solver(const RunConfig& cfg, ParticleSet particles,
+                                         const CudaOptions& opt = CudaOptions{});
+
+// One force evaluation on the device at the given state (the state is not reordered).
+// Results in the order of `ps`. Throws std::runtime_error on CUDA errors.
 InteractionFields evaluate_forces(const RunConfig& cfg, const ParticleSet& ps);
+
+// ---- benchmark support (scripts/bench-gpu, wcf-bench-gpu)
+struct PhaseTime {
+  std::string name;
+  double us_per_step = 0;  // mean over the timed steps, device events around each phase
+};
+
+struct BenchResult {
+  std::string device;
+  std::size_t particles = 0;
+  long long steps = 0;
+  double wall_s = 0;                   // whole steps (graph, look-ahead batches), host clock
+  double steps_per_s = 0;
+  double pairs_per_step = 0;           // interactions per step (both half steps)
+  double interactions_per_s_step = 0;  // interactions / wall time of whole steps
+  double force_us = 0;                 // one interaction-gather kernel, mean (events)
+  double pairs_per_force = 0;          // interactions of one gather
+  double interactions_per_s_force = 0; // of the gather kernel alone
+  int gather = 1;                      // threads per particle of the gather used in the step
+  double force_us_other = 0;           // the gather kernel in the other layout (3 <-> 1)
+  double bytes_per_particle = 0;       // device memory taken by the solver / particles
+  double sim_time = 0;                 // simulated time reached
+  std::vector<PhaseTime> phases;       // un-graphed step with events between phases
+};
+
+// Runs `warmup` steps, then `steps` timed steps through the look-ahead path (a single batch
+// chain, no outputs), then `profile_steps` steps phase by phase, then times the gather kernel.
+// gather: as CudaOptions::gather.
+BenchResult benchmark(const RunConfig& cfg, ParticleSet particles, long long warmup,
+                      long long steps, int profile_steps, int gather = 0);
 
 }  // namespace cuda
 }  // namespace wcf

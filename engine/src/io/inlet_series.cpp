@@ -1,0 +1,324 @@
+#include "io/inlet_series.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace wcf {
+namespace {
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+bool parse_real(const std::string& s, double& v) {
+  errno = 0;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(v);
+}
+
+struct HeaderEntry {
+  std::string value;
+  int line = 0;
+};
+
+// "# key = value" header lines followed by whitespace-separated numeric rows.
+struct DatFile {
+  std::string source;
+  std::map<std::string, HeaderEntry> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<int> row_line;
+  int last_header_line = 0;
+
+  [[noreturn]] void fail(int line, const std::string& what) const {
+    throw InputError(source + ":" + std::to_string(line) + ": " + what);
+  }
+  [[noreturn]] void fail_key(const std::string& key, const std::string& what) const {
+    const HeaderEntry& e = header.at(key);
+    fail(e.line, "key '" + key + "': " + what + " (value '" + e.value + "')");
+  }
+  const std::string& str(const std::string& key) const { return header.at(key).value; }
+  double real(const std::string& key) const {
+    double v;
+    if (!parse_real(str(key), v)) fail_key(key, "expected a finite real number");
+    return v;
+  }
+  int integer(const std::string& key, int lo, int hi) const {
+    const std::string& s = str(key);
+    errno = 0;
+    char* end = nullptr;
+    const long l = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || l < lo || l > hi)
+      fail_key(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<int>(l);
+  }
+  std::vector<double> real_list(const std::string& key) const {
+    std::vector<double> out;
+    std::stringstream ss(str(key));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      double v;
+      if (!parse_real(trim(item), v))
+        fail_key(key, "expected a comma-separated list of real numbers");
+      out.push_back(v);
+    }
+    return out;
+  }
+  std::vector<std::string> words(const std::string& key) const {
+    std::vector<std::string> out;
+    std::stringstream ss(str(key));
+    for (std::string w; ss >> w;) out.push_back(w);
+    return out;
+  }
+};
+
+DatFile parse_dat(const std::string& text, const std::string& source,
+                  const std::vector<std::string>& keys) {
+  DatFile f;
+  f.source = source;
+  std::stringstream ss(text);
+  std::string raw;
+  int line = 0;
+  bool in_data = false;
+  while (std::getline(ss, raw)) {
+    ++line;
+    const std::string l = trim(raw);
+    if (l.empty()) continue;
+    if (l[0] == '#') {
+      if (in_data) f.fail(line, "header line after the data rows");
+      const std::string body = trim(l.substr(1));
+      const auto eq = body.find('=');
+      if (eq == std::string::npos) f.fail(line, "expected '# key = value'");
+      const std::string key = trim(body.substr(0, eq));
+      if (std::find(keys.begin(), keys.end(), key) == keys.end())
+        f.fail(line, "unknown key '" + key + "'");
+      if (f.header.count(key))
+        f.fail(line, "duplicate key '" + key + "' (first on line " +
+                         std::to_string(f.header[key].line) + ")");
+      f.header[key] = HeaderEntry{trim(body.substr(eq + 1)), line};
+      f.last_header_line = line;
+      continue;
+    }
+    if (!in_data) {
+      for (const auto& k : keys)
+        if (!f.header.count(k)) f.fail(line, "missing header key '" + k + "' before the data");
+      in_data = true;
+    }
+    std::stringstream rs(l);
+    std::vector<double> row;
+    for (std::string w; rs >> w;) {
+      double v;
+      if (!parse_real(w, v)) f.fail(line, "expected a finite real number, got '" + w + "'");
+      row.push_back(v);
+    }
+    f.rows.push_back(std::move(row));
+    f.row_line.push_back(line);
+  }
+  if (!in_data) {
+    for (const auto& k : keys)
+      if (!f.header.count(k)) f.fail(line, "missing header key '" + k + "'");
+    f.fail(line, "no data rows");
+  }
+  return f;
+}
+
+std::string read_text(const std::string& path, const char* what) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": cannot open the " + std::string(what));
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void check_format(const DatFile& f, const std::string& expected) {
+  if (f.str("format") != expected) f.fail_key("format", "expected '" + expected + "'");
+}
+
+void check_words(const DatFile& f, const std::string& key, const std::vector<std::string>& want) {
+  const auto got = f.words(key);
+  if (got != want) {
+    std::string w;
+    for (const auto& s : want) w += (w.empty() ? "" : " ") + s;
+    f.fail_key(key, "expected '" + w + "'");
+  }
+}
+
+}  // namespace
+
+InletSeries parse_inlet_series(const std::string& text, const std::string& source) {
+  const std::vector<std::string> keys = {"format", "still_water_level", "n_sections", "x_sections",
+                                         "n_heights", "heights", "n_rows", "t_end", "columns",
+                                         "units"};
+  const DatFile f = parse_dat(text, source, keys);
+  check_format(f, "wcf-inlet 1");
+  InletSeries s;
+  s.source = source;
+  s.still_water_level = f.real("still_water_level");
+  if (!(s.still_water_level > 0)) f.fail_key("still_water_level", "expected a depth > 0");
+  s.n_sections = f.integer("n_sections", 1, kMaxInletSections);
+  s.x_sections = f.real_list("x_sections");
+  if (static_cast<int>(s.x_sections.size()) != s.n_sections)
+    f.fail_key("x_sections", "expected n_sections = " + std::to_string(s.n_sections) + " values");
+  s.n_heights = f.integer("n_heights", 1, kMaxInletHeights);
+  s.heights = f.real_list("heights");
+  if (static_cast<int>(s.heights.size()) != s.n_heights)
+    f.fail_key("heights", "expected n_heights = " + std::to_string(s.n_heights) + " values");
+  for (int j = 0; j < s.n_heights; ++j) {
+    if (j > 0 && !(s.heights[j] > s.heights[j - 1]))
+      f.fail_key("heights", "expected strictly increasing heights");
+    if (!(s.heights[j] > 0 && s.heights[j] < s.still_water_level))
+      f.fail_key("heights", "expected heights inside (0, still_water_level)");
+  }
+  s.n_rows = f.integer("n_rows", 2, 100000000);
+  s.t_end = f.real("t_end");
+  std::vector<std::string> cols = {"t"};
+  std::vector<std::string> units = {"s"};
+  for (int i = 0; i < s.n_sections; ++i) {
+    cols.push_back("zs_" + std::to_string(i));
+    units.push_back("m");
+    for (int j = 0; j < s.n_heights; ++j) {
+      cols.push_back("u_" + std::to_string(i) + "_" + std::to_string(j));
+      units.push_back("m/s");
+    }
+  }
+  check_words(f, "columns", cols);
+  check_words(f, "units", units);
+  if (static_cast<int>(f.rows.size()) != s.n_rows)
+    f.fail(f.row_line.back(), "expected n_rows = " + std::to_string(s.n_rows) + " data rows, found " +
+                                  std::to_string(f.rows.size()));
+  s.t.reserve(s.n_rows);
+  s.zs.reserve(static_cast<std::size_t>(s.n_rows) * s.n_sections);
+  s.u.reserve(static_cast<std::size_t>(s.n_rows) * s.n_sections * s.n_heights);
+  for (std::size_t r = 0; r < f.rows.size(); ++r) {
+    const auto& row = f.rows[r];
+    const int line = f.row_line[r];
+    if (row.size() != cols.size())
+      f.fail(line, "expected " + std::to_string(cols.size()) + " values (columns), found " +
+                       std::to_string(row.size()));
+    if (r == 0 && std::fabs(row[0]) > 1e-9) f.fail(line, "the first row must be at t = 0");
+    if (r > 0 && !(row[0] > s.t.back())) f.fail(line, "t is not increasing");
+    s.t.push_back(row[0]);
+    std::size_t c = 1;
+    for (int i = 0; i < s.n_sections; ++i) {
+      if (!(row[c] > 0)) f.fail(line, "zs_" + std::to_string(i) + " must be > 0 (above the bed)");
+      s.zs.push_back(static_cast<float>(row[c++]));
+      for (int j = 0; j < s.n_heights; ++j) s.u.push_back(static_cast<float>(row[c++]));
+    }
+  }
+  if (std::fabs(s.t.back() - s.t_end) > 1e-6 * std::max(1.0, std::fabs(s.t_end)))
+    f.fail_key("t_end", "does not match the time of the last row (" + std::to_string(s.t.back()) + ")");
+  return s;
+}
+
+InletSeries read_inlet_series(const std::string& path) {
+  return parse_inlet_series(read_text(path, "inlet series"), path);
+}
+
+InletFrame InletSeries::frame_at(double time) const {
+  InletFrame fr;
+  fr.n_sections = n_sections;
+  fr.n_heights = n_heights;
+  for (int i = 0; i < n_sections; ++i) fr.x_sections[i] = static_cast<float>(x_sections[i]);
+  for (int j = 0; j < n_heights; ++j) fr.heights[j] = static_cast<float>(heights[j]);
+  std::size_t r0 = 0, r1 = 0;
+  double w = 0;
+  if (time <= t.front()) {
+    r0 = r1 = 0;
+  } else if (time >= t.back()) {
+    r0 = r1 = t.size() - 1;
+  } else {
+    r1 = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());
+    r0 = r1 - 1;
+    w = (time - t[r0]) / (t[r1] - t[r0]);
+  }
+  const std::size_t ns = n_sections, nh = n_heights;
+  for (std::size_t i = 0; i < ns; ++i) {
+    fr.zs[i] = static_cast<float>((1 - w) * zs[r0 * ns + i] + w * zs[r1 * ns + i]);
+    for (std::size_t j = 0; j < nh; ++j)
+      fr.u[i * nh + j] = static_cast<float>((1 - w) * u[(r0 * ns + i) * nh + j] +
+                                            w * u[(r1 * ns + i) * nh + j]);
+  }
+  return fr;
+}
+
+double InletSeries::max_surface() const {
+  double m = 0;
+  for (float v : zs) m = std::max(m, static_cast<double>(v));
+  return m;
+}
+
+CurrentProfile parse_current_profile(const std::string& text, const std::string& source) {
+  const std::vector<std::string> keys = {"format", "still_water_level", "kind", "n_points",
+                                         "columns", "units"};
+  const DatFile f = parse_dat(text, source, keys);
+  check_format(f, "wcf-current 1");
+  CurrentProfile c;
+  c.source = source;
+  c.still_water_level = f.real("still_water_level");
+  if (!(c.still_water_level > 0)) f.fail_key("still_water_level", "expected a depth > 0");
+  c.kind = f.str("kind");
+  const std::vector<std::string> kinds = {"none", "uniform", "linear", "power", "table"};
+  if (std::find(kinds.begin(), kinds.end(), c.kind) == kinds.end())
+    f.fail_key("kind", "expected none, uniform, linear, power or table");
+  const int n = f.integer("n_points", 2, 10000000);
+  check_words(f, "columns", {"z", "u"});
+  check_words(f, "units", {"m", "m/s"});
+  if (static_cast<int>(f.rows.size()) != n)
+    f.fail(f.row_line.back(), "expected n_points = " + std::to_string(n) + " data rows, found " +
+                                  std::to_string(f.rows.size()));
+  for (std::size_t r = 0; r < f.rows.size(); ++r) {
+    const auto& row = f.rows[r];
+    const int line = f.row_line[r];
+    if (row.size() != 2) f.fail(line, "expected 2 values (z u), found " + std::to_string(row.size()));
+    if (r > 0 && !(row[0] > c.z.back())) f.fail(line, "z is not increasing");
+    c.z.push_back(static_cast<float>(row[0]));
+    c.u.push_back(static_cast<float>(row[1]));
+  }
+  return c;
+}
+
+CurrentProfile read_current_profile(const std::string& path) {
+  return parse_current_profile(read_text(path, "current profile"), path);
+}
+
+OpenBoundaryInputs read_open_boundary_inputs(const RunConfig& cfg, const std::string& case_dir) {
+  OpenBoundaryInputs in;
+  if (!cfg.open_boundaries) return in;
+  const std::filesystem::path dir(case_dir);
+  const double d = cfg.still_water_level;
+  const double tol = 1e-6 * std::max(1.0, std::fabs(d));
+  if (!cfg.inlet_file.empty()) {
+    in.inlet = read_inlet_series((dir / cfg.inlet_file).string());
+    in.has_inlet = true;
+    if (std::fabs(in.inlet.still_water_level - d) > tol)
+      throw InputError(in.inlet.source + ": still_water_level " +
+                       std::to_string(in.inlet.still_water_level) +
+                       " differs from run.conf still_water_level " + std::to_string(d));
+    const double w = cfg.buffer_layers * cfg.dp;
+    for (double xs : in.inlet.x_sections)
+      if (xs < -w * (1 + 1e-6) - 1e-12 || xs > 1e-12)
+        throw InputError(in.inlet.source + ": x_sections value " + std::to_string(xs) +
+                         " lies outside the inlet buffer [" + std::to_string(-w) + ", 0]");
+  }
+  if (!cfg.current_file.empty()) {
+    in.current = read_current_profile((dir / cfg.current_file).string());
+    in.has_current = true;
+    if (std::fabs(in.current.still_water_level - d) > tol)
+      throw InputError(in.current.source + ": still_water_level " +
+                       std::to_string(in.current.still_water_level) +
+                       " differs from run.conf still_water_level " + std::to_string(d));
+  }
+  return in;
+}
+
+}  // namespace wcf

@@ -1,0 +1,61 @@
+// Readers of the inlet series `inlet.dat` (format `wcf-inlet 1`, docs/formats.md section 4) and
+// of the current profile `current.dat` (`wcf-current 1`, section 5), and the open-boundary
+// inputs of a case. Errors: InputError "FILE:LINE: ..." (missing/unknown/duplicate key, a row
+// of the wrong length, non-increasing t or z, a row count different from n_rows/n_points).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/run_config.h"
+#include "physics/inlet_profile.h"
+
+namespace wcf {
+
+struct InletSeries {
+  std::string source;
+  double still_water_level = 0;
+  int n_sections = 0, n_heights = 0, n_rows = 0;
+  double t_end = 0;
+  std::vector<double> x_sections;  // relative to the inlet interface
+  std::vector<double> heights;     // engine frame
+  std::vector<double> t;           // n_rows, strictly increasing from 0
+  std::vector<float> zs;           // [row * n_sections + s]
+  std::vector<float> u;            // [(row * n_sections + s) * n_heights + j]
+
+  // The series at time `time`: linear in time between rows, the first/last row held outside.
+  InletFrame frame_at(double time) const;
+  // Highest surface of the series (all rows and sections).
+  double max_surface() const;
+};
+
+struct CurrentProfile {
+  std::string source;
+  std::string kind;
+  double still_water_level = 0;
+  std::vector<float> z, u;  // strictly increasing z
+
+  ProfileTable table() const {
+    return ProfileTable{static_cast<int>(z.size()), z.data(), u.data()};
+  }
+};
+
+InletSeries parse_inlet_series(const std::string& text, const std::string& source);
+InletSeries read_inlet_series(const std::string& path);
+CurrentProfile parse_current_profile(const std::string& text, const std::string& source);
+CurrentProfile read_current_profile(const std::string& path);
+
+// What the open boundaries of a case read besides run.conf.
+struct OpenBoundaryInputs {
+  bool has_inlet = false;  // inlet_file != none
+  InletSeries inlet;
+  bool has_current = false;  // current_file != none
+  CurrentProfile current;
+};
+
+// Reads the files named by cfg (relative to case_dir) when open_boundaries = on and checks
+// them against run.conf (still-water level, sections inside the inlet buffer). Throws
+// InputError.
+OpenBoundaryInputs read_open_boundary_inputs(const RunConfig& cfg, const std::string& case_dir);
+
+}  // namespace wcf

@@ -1,0 +1,112 @@
+// Imposed horizontal velocity profiles of the open boundaries (host and device).
+//
+// Inlet (paper Section 3.1, Fig. 6; docs/formats.md section 4): at each vertical section of
+// the inlet buffer the series gives the surface height zs and the horizontal velocity at
+// n_heights heights; at one instant the velocity over the section is
+//   1 height : constant,
+//   2 heights: the straight line through both (extrapolated),
+//   3 heights: the exact parabola through the three points (extrapolated outside [z1, z3]),
+//   >= 4     : piecewise linear, held constant below the first and above the last height.
+// A buffer particle takes the section nearest to its x. Time interpolation between the file
+// rows is done once per evaluation on the host (InletSeries::frame_at, io/inlet_series.h);
+// the per-particle functions here read the resulting InletFrame (a plain struct that can be
+// passed by value to a device kernel).
+//
+// Outlet (docs/formats.md section 5): the current U_c(z), linear in z between table points,
+// held constant below the first and above the last point (U(d) above the still surface).
+#pragma once
+
+#include <cstdint>
+
+#include "core/types.h"
+
+namespace wcf {
+
+constexpr int kMaxInletSections = 16;
+constexpr int kMaxInletHeights = 32;
+
+// The inlet series at one instant (linear interpolation between rows already applied).
+struct InletFrame {
+  int n_sections = 1;
+  int n_heights = 1;
+  float x_sections[kMaxInletSections] = {0.f};  // x of each section relative to inlet_x (<= 0)
+  float heights[kMaxInletHeights] = {0.f};      // engine frame, strictly increasing
+  float zs[kMaxInletSections] = {0.f};          // surface height of each section, engine frame
+  float u[kMaxInletSections * kMaxInletHeights] = {0.f};  // u[s * n_heights + j]
+};
+
+// The exact parabola through (z[0], u[0]), (z[1], u[1]), (z[2], u[2]) evaluated at zq, in
+// Lagrange form (the same polynomial as the 3x3 Vandermonde solve of DualSPHysics; distinct
+// heights assumed), in double precision.
+WCF_HD inline float parabola_through(const float* z, const float* u, float zq) {
+  const double z0 = z[0], z1 = z[1], z2 = z[2], q = zq;
+  const double l0 = (q - z1) * (q - z2) / ((z0 - z1) * (z0 - z2));
+  const double l1 = (q - z0) * (q - z2) / ((z1 - z0) * (z1 - z2));
+  const double l2 = (q - z0) * (q - z1) / ((z2 - z0) * (z2 - z1));
+  return static_cast<float>(u[0] * l0 + u[1] * l1 + u[2] * l2);
+}
+
+// Velocity over one section from its nh samples (the rule of the file comment).
+WCF_HD inline float section_profile(int nh, const float* heights, const float* u, float zq) {
+  if (nh <= 1) return u[0];
+  if (nh == 2) {
+    const double s = (static_cast<double>(zq) - heights[0]) / (heights[1] - heights[0]);
+    return static_cast<float>(u[0] + s * (u[1] - u[0]));
+  }
+  if (nh == 3) return parabola_through(heights, u, zq);
+  if (zq <= heights[0]) return u[0];
+  if (zq >= heights[nh - 1]) return u[nh - 1];
+  int lo = 0, hi = nh - 1;  // heights[lo] <= zq < heights[hi]
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    if (heights[mid] <= zq) lo = mid; else hi = mid;
+  }
+  const double s = (static_cast<double>(zq) - heights[lo]) / (heights[hi] - heights[lo]);
+  return static_cast<float>(u[lo] + s * (u[hi] - u[lo]));
+}
+
+// Index of the section nearest to x_rel = x - inlet_x.
+WCF_HD inline int nearest_section(const InletFrame& f, float x_rel) {
+  int best = 0;
+  float dbest = x_rel - f.x_sections[0];
+  dbest = dbest < 0.f ? -dbest : dbest;
+  for (int s = 1; s < f.n_sections; ++s) {
+    float d = x_rel - f.x_sections[s];
+    d = d < 0.f ? -d : d;
+    if (d < dbest) {
+      dbest = d;
+      best = s;
+    }
+  }
+  return best;
+}
+
+// Imposed horizontal velocity of section s at height z. Above the section's surface (only
+// inactive buffer particles are there) the value at the surface is used.
+WCF_HD inline float inlet_velocity(const InletFrame& f, int s, float z) {
+  const float zq = z < f.zs[s] ? z : f.zs[s];
+  return section_profile(f.n_heights, f.heights, f.u + s * f.n_heights, zq);
+}
+
+// A table z -> u (the current profile), strictly increasing z. n = 0: zero everywhere.
+struct ProfileTable {
+  int n = 0;
+  const float* z = nullptr;
+  const float* u = nullptr;
+};
+
+// Linear interpolation in z, held constant outside [z_0, z_{n-1}] (formats.md section 5).
+WCF_HD inline float profile_linear(const ProfileTable& t, float zq) {
+  if (t.n <= 0) return 0.f;
+  if (zq <= t.z[0]) return t.u[0];
+  if (zq >= t.z[t.n - 1]) return t.u[t.n - 1];
+  int lo = 0, hi = t.n - 1;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    if (t.z[mid] <= zq) lo = mid; else hi = mid;
+  }
+  const double s = (static_cast<double>(zq) - t.z[lo]) / (t.z[hi] - t.z[lo]);
+  return static_cast<float>(t.u[lo] + s * (t.u[hi] - t.u[lo]));
+}
+
+}  // namespace wcf

@@ -1,0 +1,115 @@
+// Readers of inlet.dat (wcf-inlet 1) and current.dat (wcf-current 1), docs/formats.md 4-5.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "io/inlet_series.h"
+
+using namespace wcf;
+
+namespace {
+
+// 2 sections, 3 heights, 3 rows.
+std::string inlet_text(int n_rows_key = 3, const std::string& row2 = "",
+                       const std::string& drop_key = "") {
+  std::string h;
+  auto key = [&](const std::string& k, const std::string& v) {
+    if (k != drop_key) h += "# " + k + " = " + v + "\n";
+  };
+  key("format", "wcf-inlet 1");
+  key("still_water_level", "1.5");
+  key("n_sections", "2");
+  key("x_sections", "-0.12, -0.04");
+  key("n_heights", "3");
+  key("heights", "0.1, 0.7, 1.4");
+  key("n_rows", std::to_string(n_rows_key));
+  key("t_end", "2");
+  key("columns", "t zs_0 u_0_0 u_0_1 u_0_2 zs_1 u_1_0 u_1_1 u_1_2");
+  key("units", "s m m/s m/s m/s m m/s m/s m/s");
+  h += "0 1.50 0.1 0.2 0.3 1.50 0.4 0.5 0.6\n";
+  h += "1 1.60 0.3 0.4 0.5 1.40 0.6 0.7 0.8\n";
+  h += row2.empty() ? "2 1.70 0.5 0.6 0.7 1.30 0.8 0.9 1.0\n" : row2 + "\n";
+  return h;
+}
+
+std::string current_text(const std::string& rows = "0 0.1\n0.75 0.15\n1.5 0.2\n",
+                         const std::string& n = "3") {
+  return "# format = wcf-current 1\n# still_water_level = 1.5\n# kind = linear\n# n_points = " + n +
+         "\n# columns = z u\n# units = m m/s\n" + rows;
+}
+
+// Expects InputError with a message containing `what`.
+void expect_error(const std::string& text, const std::string& what, bool inlet = true) {
+  try {
+    if (inlet)
+      parse_inlet_series(text, "case/inlet.dat");
+    else
+      parse_current_profile(text, "case/current.dat");
+    FAIL() << "no error, expected: " << what;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(InletSeries, ParsesAndInterpolatesLinearlyInTime) {
+  const InletSeries s = parse_inlet_series(inlet_text(), "inlet.dat");
+  EXPECT_EQ(s.n_sections, 2);
+  EXPECT_EQ(s.n_heights, 3);
+  EXPECT_EQ(s.n_rows, 3);
+  EXPECT_DOUBLE_EQ(s.x_sections[1], -0.04);
+  EXPECT_NEAR(s.max_surface(), 1.7, 1e-6);
+  const InletFrame f = s.frame_at(0.25);  // a quarter of the way from row 0 to row 1
+  EXPECT_NEAR(f.zs[0], 1.525, 1e-6);
+  EXPECT_NEAR(f.zs[1], 1.475, 1e-6);
+  EXPECT_NEAR(f.u[0 * 3 + 1], 0.25, 1e-6);
+  EXPECT_NEAR(f.u[1 * 3 + 2], 0.65, 1e-6);
+  EXPECT_NEAR(s.frame_at(1.5).u[0], 0.4, 1e-6);
+  EXPECT_NEAR(s.frame_at(-1.0).u[0], 0.1, 1e-6);  // held before t = 0
+  EXPECT_NEAR(s.frame_at(9.0).zs[0], 1.7, 1e-6);  // last row held beyond t_end
+  EXPECT_NEAR(f.heights[2], 1.4, 1e-6);
+}
+
+TEST(InletSeries, RejectsBadInputNamingFileAndLine) {
+  expect_error(inlet_text(3, "", "t_end"), "case/inlet.dat:10: missing header key 't_end'");
+  expect_error(inlet_text(3, "2 1.70 0.5 0.6 0.7 1.30 0.8 0.9"),
+               "case/inlet.dat:13: expected 9 values (columns), found 8");
+  expect_error(inlet_text(3, "1 1.70 0.5 0.6 0.7 1.30 0.8 0.9 1.0"),
+               "case/inlet.dat:13: t is not increasing");
+  expect_error(inlet_text(4), "case/inlet.dat:13: expected n_rows = 4 data rows, found 3");
+  expect_error(inlet_text() + "# bogus = 1\n", "case/inlet.dat:14: header line after the data");
+  expect_error("# extra = 3\n" + inlet_text(), "case/inlet.dat:1: unknown key 'extra'");
+  expect_error("# format = wcf-inlet 1\n" + inlet_text(), "case/inlet.dat:2: duplicate key 'format'");
+  std::string wrong_cols = inlet_text();
+  wrong_cols.replace(wrong_cols.find("u_1_2"), 5, "u_1_3");
+  expect_error(wrong_cols, "case/inlet.dat:9: key 'columns': expected 't zs_0");
+  std::string bad_heights = inlet_text();
+  bad_heights.replace(bad_heights.find("0.1, 0.7, 1.4"), 13, "0.1, 0.7, 0.5");
+  expect_error(bad_heights, "case/inlet.dat:6: key 'heights': expected strictly increasing");
+}
+
+TEST(CurrentProfile, ParsesAndInterpolatesLinearlyInZ) {
+  const CurrentProfile c = parse_current_profile(current_text(), "current.dat");
+  ASSERT_EQ(c.z.size(), 3u);
+  const ProfileTable t = c.table();
+  EXPECT_NEAR(profile_linear(t, 0.375f), 0.125, 1e-6);
+  EXPECT_NEAR(profile_linear(t, 1.125f), 0.175, 1e-6);
+  EXPECT_NEAR(profile_linear(t, 1.9f), 0.2, 1e-6);  // held above d
+  EXPECT_NEAR(profile_linear(t, -0.1f), 0.1, 1e-6);
+  EXPECT_EQ(profile_linear(ProfileTable{}, 0.5f), 0.f);  // current_file = none
+}
+
+TEST(CurrentProfile, RejectsBadInputNamingFileAndLine) {
+  expect_error(current_text("0 0.1\n0.75 0.15 7\n1.5 0.2\n"),
+               "case/current.dat:8: expected 2 values (z u), found 3", false);
+  expect_error(current_text("0 0.1\n0.75 0.15\n0.5 0.2\n"), "case/current.dat:9: z is not increasing",
+               false);
+  expect_error(current_text("0 0.1\n1.5 0.2\n"),
+               "case/current.dat:8: expected n_points = 3 data rows, found 2", false);
+  expect_error("# format = wcf-current 1\n# still_water_level = 1.5\n# kind = linear\n"
+               "# columns = z u\n# units = m m/s\n0 0.1\n1.5 0.2\n",
+               "case/current.dat:6: missing header key 'n_points'", false);
+  expect_error(current_text("0 0.1\n0.75 abc\n1.5 0.2\n"), "case/current.dat:8: expected a finite real",
+               false);
+}

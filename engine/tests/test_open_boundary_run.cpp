@@ -1,0 +1,149 @@
+// A short uniform-current flume run on the CPU backend (open inlet and outlet buffers):
+// buffer refilling keeps each buffer's count within one layer, the fluid count is steady,
+// the inflow equals rho U d t, the bookkeeping closes, and nothing goes NaN.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "backend/cpu/solver_cpu.h"
+#include "test_util.h"
+
+using namespace wcf;
+
+namespace {
+
+struct Flume {
+  RunConfig cfg;
+  ParticleSet ps;
+  OpenBoundaryInputs obc;
+  int nz = 0;  // particle rows over the depth
+};
+
+// Fluid [0, L] x [0, d] with vx = U, inlet/outlet buffers of 8 layers (written up to the depth
+// when `write_buffers`, else created by the solver), bed of 5 layers under everything.
+Flume make_flume(double U, bool write_buffers) {
+  Flume f;
+  test::TankGeometry g;
+  g.length = 1.0;
+  g.depth = 0.3;
+  g.dp = 0.025;
+  RunConfig& c = f.cfg;
+  c = test::tank_config(g);
+  const double dp = g.dp, d = g.depth;
+  const int nb = 8, nl = 5;
+  const double w = nb * dp;
+  c.domain_xmin = -w - 0.2;
+  c.domain_xmax = g.length + w + 0.2;
+  c.domain_zmin = -0.2;
+  c.domain_zmax = d + 0.4;
+  c.open_boundaries = true;
+  c.inlet_x = 0.0;
+  c.outlet_x = g.length;
+  c.buffer_layers = nb;
+  c.inlet_file = "inlet.dat";
+  c.current_file = "current.dat";
+  c.outlet_level = d;
+  c.obc_det_min = 1e-3;
+  c.threads = 2;
+  const int nx = static_cast<int>(std::lround(g.length / dp));
+  f.nz = static_cast<int>(std::lround(d / dp));
+  std::uint32_t id = 0;
+  for (int j = 0; j < f.nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double z = (j + 0.5) * dp;
+      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+    }
+  for (int k = 0; k < nl; ++k)
+    for (int i = -nb; i < nx + nb; ++i) {
+      const double z = -(k + 0.5) * dp;
+      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z), 0.f,
+                     float(-2.0 * z));
+    }
+  if (write_buffers)
+    for (int j = 0; j < f.nz; ++j)
+      for (int k = 0; k < nb; ++k) {
+        const double z = (j + 0.5) * dp;
+        f.ps.push_back(id++, kInlet, -(k + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+        f.ps.push_back(id++, kOutlet, g.length + (k + 0.5) * dp, z, float(U), 0.f,
+                       test::hydrostatic_rho(c, z));
+      }
+  // inlet series: one section, one height, still surface; current: uniform U
+  InletSeries& s = f.obc.inlet;
+  s.still_water_level = d;
+  s.n_sections = 1;
+  s.n_heights = 1;
+  s.n_rows = 2;
+  s.t_end = 10;
+  s.x_sections = {-0.5 * w};
+  s.heights = {0.5 * d};
+  s.t = {0.0, 10.0};
+  s.zs = {float(d), float(d)};
+  s.u = {float(U), float(U)};
+  f.obc.has_inlet = true;
+  f.obc.current.z = {0.f, float(d)};
+  f.obc.current.u = {float(U), float(U)};
+  f.obc.has_current = true;
+  return f;
+}
+
+struct RunStats {
+  std::size_t n0_fluid = 0, n0_inlet = 0, n0_outlet = 0;
+};
+
+void run_and_check(double U, bool write_buffers, double t_end) {
+  Flume f = make_flume(U, write_buffers);
+  const std::size_t n_file = f.ps.size();
+  auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
+  const std::size_t layer = f.nz;  // particles per buffer layer below the surface
+  const auto c0 = solver->particles().count_by_type();
+  EXPECT_EQ(c0[kInlet], 8 * layer);
+  EXPECT_EQ(c0[kOutlet], 8 * layer);
+  const double m = f.cfg.mass_fluid;
+  const double rho_ud = f.cfg.rho0 * std::fabs(U) * f.cfg.still_water_level;
+  double next_check = 0.05;
+  while (solver->time() < t_end) {
+    const StepReport r = solver->step(t_end - solver->time());
+    ASSERT_FALSE(r.failed) << r.instability.describe();
+    if (solver->time() < next_check) continue;
+    next_check += 0.05;
+    const auto c = solver->particles().count_by_type();
+    const OpenBoundaryCounters oc = solver->open_boundary_counters();
+    // refilling: each buffer keeps its count within one layer
+    EXPECT_LE(std::abs(long(c[kInlet]) - long(c0[kInlet])), long(layer)) << "t = " << solver->time();
+    EXPECT_LE(std::abs(long(c[kOutlet]) - long(c0[kOutlet])), long(layer)) << "t = " << solver->time();
+    // fluid count steady within 3 %
+    EXPECT_NEAR(double(c[kFluid]), double(c0[kFluid]), 0.03 * c0[kFluid]) << "t = " << solver->time();
+    // bookkeeping: particles held = file + created - removed; fluid mass balance exact
+    EXPECT_EQ(solver->particles().size() + oc.n_inactive, n_file + solver->created() - solver->removed());
+    const double in = oc.mass_in[0] + oc.mass_in[1], out = oc.mass_out[0] + oc.mass_out[1];
+    EXPECT_NEAR(c[kFluid] * m, c0[kFluid] * m + in - out, 1e-6);
+    // inflow through the upstream end = rho |U| d t within one layer of particles
+    const double upstream_in = U > 0 ? oc.mass_in[0] : oc.mass_in[1];
+    EXPECT_NEAR(upstream_in, rho_ud * solver->time(), layer * m * 1.01) << "t = " << solver->time();
+    const double downstream_out = U > 0 ? oc.mass_out[1] : oc.mass_out[0];
+    EXPECT_NEAR(downstream_out, rho_ud * solver->time(), 2.0 * layer * m) << "t = " << solver->time();
+  }
+  // no NaN anywhere and the fluid still carries the current (within 10 %)
+  const ParticleSet& ps = solver->particles();
+  double su = 0;
+  std::size_t nf = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(ps.vx[i]) && std::isfinite(ps.vz[i]) && std::isfinite(ps.rho[i]));
+    if (ps.type[i] == kFluid) {
+      su += ps.vx[i];
+      ++nf;
+    }
+  }
+  EXPECT_NEAR(su / nf, U, 0.1 * std::fabs(U));
+  EXPECT_GT(solver->created(), 0u);
+  EXPECT_GT(solver->removed(), 0u);
+}
+
+}  // namespace
+
+// 0.25 m/s over 0.4 s: 4 layers cross each interface.
+TEST(OpenBoundaryRun, FollowingCurrentKeepsCountsSteady) { run_and_check(0.25, true, 0.4); }
+
+// Opposing current: the fluid flows out through the inlet and in through the outlet; the
+// solver builds the buffers itself (no buffer particles in the file).
+TEST(OpenBoundaryRun, OpposingCurrentWithSolverBuiltBuffers) { run_and_check(-0.25, false, 0.4); }
