@@ -271,7 +271,8 @@ void write_case(const fs::path& dir, const RunConfig& c, const ParticleSet& ps) 
     << "\nopen_boundaries = off\ninlet_x = 0\noutlet_x = 0\nbuffer_layers = 0\ninlet_file = none"
     << "\ncurrent_file = none\noutlet_level = " << c.still_water_level << "\nobc_det_min = 0.001"
     << "\ndamping = off\ndamping_x0 = 0\ndamping_x1 = 0\ndamping_beta = 10"
-    << "\ndamping_components = xz\n";
+    << "\ndamping_components = xz"
+    << "\noutlet_absorption = none\ninlet_absorption = none\nabsorption_strip = 0\nabsorption_tau = 0\n";
   f.close();
   write_snapshot((dir / "particles.bin").string(), ps, nullptr,
                  {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "physics/absorbing_boundary.h"
 #include "physics/open_boundary.h"
 #include "physics_fixture.h"
 #include "test_util.h"
@@ -175,4 +176,123 @@ TEST(OpenBoundary, LifeCycleDecisions) {
   EXPECT_EQ(ina(kInlet, -0.05, 0.29).action, kObcActivate);
   EXPECT_EQ(ina(kInlet, -0.05, 0.35).action, kObcKeep);
   EXPECT_EQ(ina(kOutlet, 0.599, 0.35).action, kObcWrap);
+}
+
+// ------------------------------------------------------------ absorbing (Flather) boundaries
+// (physics/absorbing_boundary.h; docs/engine.md "Absorbing open boundaries")
+
+namespace {
+
+// Column height dp^2 sum w(x_i) of a lattice of `rows` rows (spacing dp) whose columns sit at
+// x = x_iface + n (i + shift) dp, i = -4 ... ncol (columns outside the strip included).
+double lattice_level(const AbsorbingStrip& s, double dp, int rows, int ncol, double shift,
+                     double jitter_amp = 0.0, std::mt19937* rng = nullptr) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double w = 0;
+  for (int i = -4; i <= ncol; ++i)
+    for (int j = 0; j < rows; ++j) {
+      const double jit = rng ? jitter_amp * u(*rng) : 0.0;
+      w += strip_weight(s, s.x_iface + s.normal * (i + shift + jit) * dp);
+    }
+  return strip_column_height(w, dp);
+}
+
+}  // namespace
+
+// The triangular weight integrates to 1 and, with Ws / 2 a multiple of dp, sums exactly to one
+// column per row for any shift of the lattice: the level of a still lattice is rows * dp to
+// rounding, at the inlet and the outlet, for any position of the columns.
+TEST(AbsorbingBoundary, LevelFromWeightedCountIsExactForAnyLatticeShift) {
+  const double dp = 0.1;
+  const int rows = 15;  // d = 1.5
+  for (double normal : {1.0, -1.0}) {
+    const AbsorbingStrip s{11.0, normal, 16 * dp};
+    double integral = 0;  // midpoint rule, 1e5 cells
+    for (int i = 0; i < 100000; ++i)
+      integral += strip_weight(s, s.x_iface + normal * (i + 0.5) * 1.6e-5) * 1.6e-5;
+    EXPECT_NEAR(integral, 1.0, 1e-9);
+    EXPECT_EQ(strip_weight(s, s.x_iface - normal * 0.05), 0.0);  // buffer side: not counted
+    for (double shift : {0.0, 0.13, 0.5, 0.77, 0.999}) {
+      EXPECT_NEAR(lattice_level(s, dp, rows, 24, shift), rows * dp, 1e-12) << "shift " << shift;
+      // one more row everywhere: the level rises by exactly dp
+      EXPECT_NEAR(lattice_level(s, dp, rows + 1, 24, shift), (rows + 1) * dp, 1e-12);
+    }
+  }
+}
+
+// Disordered particles (each column jittered independently by up to +-dp/2): the level is
+// unbiased, and its scatter is that of ~N = rows Ws/dp independent weights: std ~ sqrt(N)
+// (dp/sqrt(3)) dp^2 / (Ws/2)^2 = 0.07 dp for Ws = 16 dp, 15 rows. Bounds: |mean| < 0.02 dp
+// (4 standard errors over 400 samples), std < 0.1 dp.
+TEST(AbsorbingBoundary, LevelOfJitteredParticlesIsUnbiasedWithSmallScatter) {
+  const double dp = 0.1;
+  const int rows = 15;
+  const AbsorbingStrip s{11.0, -1.0, 16 * dp};
+  std::mt19937 rng(7);
+  double sum = 0, sum2 = 0;
+  const int n = 400;
+  for (int k = 0; k < n; ++k) {
+    const double e = (lattice_level(s, dp, rows, 24, std::fmod(0.37 * k, 1.0), 0.5, &rng) - rows * dp) / dp;
+    sum += e;
+    sum2 += e * e;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::fabs(mean), 0.02) << "mean error / dp";
+  EXPECT_LT(sd, 0.1) << "std / dp";
+  EXPECT_GT(sd, 0.02) << "std / dp (the test must see the scatter it bounds)";
+}
+
+// A synthetic outlet strip whose surface stands 2 dp above the target: the imposed outlet
+// velocity is U_c(z) + sqrt(g/d) * 2 dp at every height; at the inlet a level 2 dp above the
+// theory gives u_theory - sqrt(g/d) * 2 dp (a long wave leaving through the inlet travels in -x).
+TEST(AbsorbingBoundary, ImposedVelocityIsTargetPlusCharacteristic) {
+  const double dp = 0.1, d = 1.5, g = 9.81;
+  const int rows = 15;
+  ObcState st{};
+  st.zone[0] = BufferZone{0.0, 1.0, 0.8};
+  st.zone[1] = BufferZone{11.0, -1.0, 0.8};
+  st.inlet.n_sections = 1;
+  st.inlet.n_heights = 2;
+  st.inlet.x_sections[0] = -0.4f;
+  st.inlet.heights[0] = 0.5f;
+  st.inlet.heights[1] = 1.0f;
+  st.inlet.zs[0] = float(d);
+  st.inlet.u[0] = 0.05f;
+  st.inlet.u[1] = 0.10f;
+  const float cz[2] = {0.f, float(d)}, cu[2] = {0.f, 0.15f};  // linear shear current
+  st.current = ProfileTable{2, cz, cu};
+  st.outlet_level = float(d);
+  const AbsorbingStrip out{11.0, -1.0, 16 * dp}, in{0.0, 1.0, 16 * dp};
+  const double eta_out = lattice_level(out, dp, rows + 2, 24, 0.3) - d;  // 2 dp above target
+  const double eta_in = lattice_level(in, dp, rows + 2, 24, 0.6) - d;
+  ASSERT_NEAR(eta_out, 2 * dp, 1e-12);
+  const double c_over_d = std::sqrt(g / d);
+  st.absorb_du[1] = float(flather_correction(out.normal, g, d, eta_out, 0.0));
+  st.absorb_du[0] = float(flather_correction(in.normal, g, d, eta_in, 0.0));
+  EXPECT_NEAR(st.absorb_du[1], c_over_d * 2 * dp, 1e-6);
+  EXPECT_NEAR(st.absorb_du[0], -c_over_d * 2 * dp, 1e-6);
+  for (double z : {0.05, 0.5, 0.95, 1.45}) {
+    const double uc = 0.15 * z / d;
+    EXPECT_NEAR(zone_velocity(st, 1, 11.3, z), uc + c_over_d * 2 * dp, 2e-6) << "z " << z;
+    const double uth = 0.05 + 0.1 * (z - 0.5);  // the straight line through both heights
+    EXPECT_NEAR(zone_velocity(st, 0, -0.3, z), uth - c_over_d * 2 * dp, 2e-6) << "z " << z;
+  }
+  // no correction: the target velocities exactly
+  st.absorb_du[0] = st.absorb_du[1] = 0.f;
+  EXPECT_EQ(zone_velocity(st, 1, 11.3, 0.75), profile_linear(st.current, 0.75f));
+}
+
+// First-order low pass: exact step response 1 - exp(-t/tau), independent of the step size;
+// tau = 0 passes the input through.
+TEST(AbsorbingBoundary, LowPassStepResponse) {
+  const double tau = 0.3;
+  for (double dt : {1e-4, 1e-3, 0.05}) {
+    double y = 0, t = 0;
+    while (t < 0.6 - 1e-12) {
+      y = low_pass(y, 1.0, dt, tau);
+      t += dt;
+    }
+    EXPECT_NEAR(y, 1.0 - std::exp(-t / tau), 1e-12) << "dt " << dt;
+  }
+  EXPECT_EQ(low_pass(0.2, 0.7, 1e-3, 0.0), 0.7);
 }

@@ -43,7 +43,8 @@ void write_run_conf(const fs::path& dir, const RunConfig& c) {
     << "\nopen_boundaries = off\ninlet_x = 0\noutlet_x = 0\nbuffer_layers = 0\ninlet_file = none"
     << "\ncurrent_file = none\noutlet_level = " << c.still_water_level << "\nobc_det_min = 0.001"
     << "\ndamping = off\ndamping_x0 = 0\ndamping_x1 = 0\ndamping_beta = 10"
-    << "\ndamping_components = xz\n";
+    << "\ndamping_components = xz"
+    << "\noutlet_absorption = none\ninlet_absorption = none\nabsorption_strip = 0\nabsorption_tau = 0\n";
 }
 
 // A small tank case (0.4 m x 0.2 m) in a fresh directory.
@@ -143,7 +144,7 @@ TEST(RunCase, BadInputExitsWithTwo) {
   }
   std::ostringstream err;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err), kExitBadInput);
-  EXPECT_NE(err.str().find("run.conf:44: unknown key 'bogus'"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("run.conf:48: unknown key 'bogus'"), std::string::npos) << err.str();
   // mDBC without ghost offsets in the particle file
   write_run_conf(dir, c);
   write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, 0, 0);

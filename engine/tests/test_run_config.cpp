@@ -54,6 +54,10 @@ damping_x1 = 0
 damping_beta = 10
 damping_components = xz
 visc_boundary_factor = 1
+outlet_absorption = none
+inlet_absorption = none
+absorption_strip = 0
+absorption_tau = 0
 )";
 
 std::string error_of(const std::string& text) {
@@ -93,13 +97,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:45:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:49:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:45:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:49:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -123,9 +127,40 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:45:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:49:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {
   EXPECT_THROW(read_run_config("/nonexistent/run.conf"), InputError);
+}
+
+TEST(RunConfig, ParsesAbsorptionKeys) {
+  std::string t = replace_line(kValid, "outlet_absorption", "outlet_absorption = flather");
+  t = replace_line(t, "absorption_strip", "absorption_strip = 0.4");
+  t = replace_line(t, "absorption_tau", "absorption_tau = 0.3");
+  const RunConfig c = parse_run_config(t, "run.conf");
+  EXPECT_TRUE(c.outlet_absorption);
+  EXPECT_FALSE(c.inlet_absorption);
+  EXPECT_DOUBLE_EQ(c.absorption_strip, 0.4);
+  EXPECT_DOUBLE_EQ(c.absorption_tau, 0.3);
+  const std::string e = error_of(replace_line(kValid, "inlet_absorption", "inlet_absorption = sommerfeld"));
+  EXPECT_NE(e.find("case/run.conf:46: key 'inlet_absorption'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'flather' or 'none'"), std::string::npos) << e;
+  const std::string e2 = error_of(replace_line(kValid, "absorption_tau", "absorption_tau = -1"));
+  EXPECT_NE(e2.find("case/run.conf:48: key 'absorption_tau'"), std::string::npos) << e2;
+}
+
+TEST(RunConfig, RejectsAbsorptionStripOutsideItsBounds) {
+  std::string t = replace_line(kValid, "open_boundaries", "open_boundaries = on");
+  t = replace_line(t, "outlet_x", "outlet_x = 1");
+  t = replace_line(t, "buffer_layers", "buffer_layers = 8");
+  t = replace_line(t, "outlet_level", "outlet_level = 0.3");
+  t = replace_line(t, "outlet_absorption", "outlet_absorption = flather");
+  // dp = 0.02: the strip must be >= 2 dp = 0.04 and <= (outlet_x - inlet_x) / 2 = 0.5
+  const std::string narrow = error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.03"));
+  EXPECT_NE(narrow.find("case/run.conf:47: key 'absorption_strip'"), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find(">= 2 dp"), std::string::npos) << narrow;
+  const std::string wide = error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.6"));
+  EXPECT_NE(wide.find("not to overlap"), std::string::npos) << wide;
+  EXPECT_EQ(error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.5")), "");
 }

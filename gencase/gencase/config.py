@@ -21,6 +21,7 @@ DiffusionKind = Literal["fourtakas", "none"]
 BoundaryKind = Literal["mdbc", "dbc"]
 GeometryKind = Literal["tank", "flume", "dambreak"]
 DampingComponents = Literal["xz", "z", "x"]
+Absorption = Literal["auto", "flather", "none"]
 GaugeKind = Literal["eta", "velocity"]
 
 #: Field names of the particle format (docs/formats.md section 1); valid entries of run.output_fields.
@@ -88,6 +89,12 @@ class OpenBoundaryConfig:
     buffer_layers: int = 8  # layers of buffer particles at the inlet and the outlet (the paper's 8)
     inlet_heights: int = 3  # heights per inlet section where velocity is imposed (parabolic fit)
     inlet_sections: int = 3  # vertical sections of the inlet buffer (the paper's 3)
+    # Absorbing (Flather) open boundaries, docs/engine.md "Absorbing open boundaries". "auto": outlet
+    # flather with waves or a current; inlet flather with a current and no waves; else none.
+    outlet_absorption: Absorption = "auto"
+    inlet_absorption: Absorption = "auto"
+    absorption_strip: Optional[float] = None  # [m]; None: the depth, rounded up to an even multiple of dp
+    absorption_tau: Optional[float] = None  # [s]; None: 0.1 * length / sqrt(g d) (long-wave transit)
 
 
 @dataclass(frozen=True)

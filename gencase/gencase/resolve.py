@@ -41,6 +41,11 @@ class Resolved:
     damping_x0: Optional[float]
     damping_x1: Optional[float]
     n_particles_estimate: int
+    # absorbing (Flather) open boundaries, written to run.conf (none/0 for a tank)
+    outlet_absorption: str = "none"
+    inlet_absorption: str = "none"
+    absorption_strip: float = 0.0  # [m]
+    absorption_tau: float = 0.0  # [s]
 
 
 def whole_multiple(value: float, dp: float) -> Optional[int]:
@@ -236,6 +241,40 @@ def _check_gauges(case: ParsedCase, length: float, height: float) -> None:
             _require(case, key, 0 <= gauge.z <= height, f"gauge z = {gauge.z} is outside [0, {height}]")
 
 
+def _absorption(case: ParsedCase) -> tuple[str, str, float, float]:
+    """Resolved (outlet, inlet, strip, tau) of the absorbing open boundaries (docs/engine.md
+    "Absorbing open boundaries"). A tank has none. "auto": the outlet is flather when the case has
+    waves or a current; the inlet is flather when it has a current and no waves (with waves the strip
+    level differs from the theory at the buffer section by the incident wave's phase over the distance,
+    which the correction would feed back into the generated wave). Strip default: the depth rounded up to an even multiple of dp (at least
+    4 dp; an even multiple makes the triangular weight sum exactly per lattice row); tau default:
+    0.1 of the long-wave transit time L / sqrt(g d)."""
+    cfg = case.config
+    ob, g = cfg.open_boundary, cfg.geometry
+    if g.kind != "flume":
+        return "none", "none", 0.0, 0.0
+    waves, current = cfg.waves.kind != "none", cfg.current.kind != "none"
+
+    def pick(v: str, auto_on: bool) -> str:
+        return ("flather" if auto_on else "none") if v == "auto" else v
+
+    dp, d, length = cfg.particles.dp, g.depth, g.length
+    if ob.absorption_strip is None:
+        strip = 2.0 * dp * max(2, math.ceil(d / (2.0 * dp) - REL_TOL))
+    else:
+        strip = ob.absorption_strip
+        _require(case, "open_boundary.absorption_strip", strip >= 2.0 * dp * (1.0 - REL_TOL),
+                 f"absorption_strip must be >= 2 dp = {2.0 * dp}")
+    _require(case, "open_boundary.absorption_strip", 2.0 * strip <= length,
+             f"absorption_strip = {strip}: the inlet and outlet strips overlap (2 strip > length {length})")
+    if ob.absorption_tau is None:
+        tau = 0.1 * length / math.sqrt(cfg.constants.g * d)
+    else:
+        tau = ob.absorption_tau
+        _require(case, "open_boundary.absorption_tau", tau >= 0, "absorption_tau must be >= 0")
+    return pick(ob.outlet_absorption, waves or current), pick(ob.inlet_absorption, current and not waves), strip, tau
+
+
 def resolve(case: ParsedCase) -> Resolved:
     """Check the case and derive every quantity the writers need."""
     cfg = case.config
@@ -269,6 +308,7 @@ def resolve(case: ParsedCase) -> Resolved:
         estimate = nx_fluid * nz_fluid + n_layers * (nx_tank + 2 * n_layers) + 2 * n_layers * n_wall_rows
     _require(case, "particles.dp", estimate <= C.MAX_PARTICLES,
              f"dp = {dp} gives about {estimate} particles; at most {C.MAX_PARTICLES}")
+    outlet_abs, inlet_abs, strip, tau = _absorption(case)
     return Resolved(
         config=cfg,
         c0=c0,
@@ -288,4 +328,8 @@ def resolve(case: ParsedCase) -> Resolved:
         damping_x0=x0,
         damping_x1=x1,
         n_particles_estimate=estimate,
+        outlet_absorption=outlet_abs,
+        inlet_absorption=inlet_abs,
+        absorption_strip=strip,
+        absorption_tau=tau,
     )

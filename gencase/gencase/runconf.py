@@ -17,6 +17,8 @@ KEYS: tuple[str, ...] = (
     "open_boundaries", "inlet_x", "outlet_x", "buffer_layers", "inlet_file", "current_file",
     "outlet_level", "obc_det_min", "damping", "damping_x0", "damping_x1", "damping_beta",
     "damping_components",
+    # absorbing (Flather) open boundaries
+    "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau",
 )
 
 
@@ -79,6 +81,10 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
         "damping_x1": _f(res.damping_x1 if damped else 0.0),
         "damping_beta": _f(cfg.damping.beta),
         "damping_components": cfg.damping.components,
+        "outlet_absorption": res.outlet_absorption,
+        "inlet_absorption": res.inlet_absorption,
+        "absorption_strip": _f(res.absorption_strip),
+        "absorption_tau": _f(res.absorption_tau),
     })
     assert tuple(values) == KEYS
     return values

@@ -15,7 +15,7 @@ const char* kUsage =
     "the particle file it names (docs/formats.md), writes CASE_DIR/out/: snap_NNNNN.bin at\n"
     "t = 0 and every dt_out, run.log and log.csv.\n"
     "\n"
-    "  --backend cpu|cuda  backend (default cpu; cuda is a skeleton for now)\n"
+    "  --backend cpu|cuda  backend (default cpu; cuda: tanks only, open boundaries not yet)\n"
     "  --threads N         OpenMP threads (overrides run.conf 'threads'; 0 = all cores)\n"
     "  --max-steps N       stop after N time steps (benchmarks)\n"
     "  --help              this text\n"

@@ -166,6 +166,15 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
                     static_cast<unsigned long long>(solver->created()));
       log->message(buf);
     }
+    if (cfg.open_boundaries && (cfg.inlet_absorption || cfg.outlet_absorption)) {
+      std::snprintf(buf, sizeof buf,
+                    "absorbing open boundaries (Flather): inlet %s, outlet %s; level strip %g m, "
+                    "low pass tau %g s, sqrt(g/d) = %g 1/s",
+                    cfg.inlet_absorption ? "flather" : "none",
+                    cfg.outlet_absorption ? "flather" : "none", cfg.absorption_strip,
+                    cfg.absorption_tau, std::sqrt(cfg.gravity / cfg.still_water_level));
+      log->message(buf);
+    }
     if (cfg.damping) {
       std::snprintf(buf, sizeof buf, "damping zone: x0 = %g m, x1 = %g m, beta = %g 1/s, components %s",
                     cfg.damping_x0, cfg.damping_x1, cfg.damping_beta,
@@ -209,6 +218,15 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     r.mass_out_outlet = oc.mass_out[1];
     r.mass_fluid = static_cast<double>(c[0]) * cfg.mass_fluid;
     log->row(r);
+    if (cfg.open_boundaries && (cfg.inlet_absorption || cfg.outlet_absorption)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "  absorption t = %.4f: inlet eta-eta_th %+.5f m (filtered %+.5f), du %+.5f "
+                    "m/s; outlet eta-eta_target %+.5f m (filtered %+.5f), du %+.5f m/s",
+                    r.time, oc.eta_raw[0], oc.eta_filtered[0], oc.du[0], oc.eta_raw[1],
+                    oc.eta_filtered[1], oc.du[1]);
+      log->message(buf);
+    }
     wall_last = r.wall_s;
     steps_since = 0;
     pairs_since = 0;

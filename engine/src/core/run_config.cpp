@@ -105,7 +105,9 @@ const std::vector<std::string>& run_config_keys() {
       "open_boundaries", "inlet_x",   "outlet_x",       "buffer_layers",
       "inlet_file",    "current_file", "outlet_level",  "obc_det_min",
       "damping",       "damping_x0",  "damping_x1",     "damping_beta",
-      "damping_components"};
+      "damping_components",
+      // absorbing (Flather) open boundaries
+      "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau"};
   return keys;
 }
 
@@ -229,6 +231,20 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.damping_z = comps.find('z') != std::string::npos;
   if (c.damping && !(c.damping_x1 > c.damping_x0))
     r.fail("damping_x1", "expected damping_x1 > damping_x0");
+  const std::vector<std::pair<std::string, bool>> absorption = {{"flather", true}, {"none", false}};
+  c.outlet_absorption = r.choice<bool>("outlet_absorption", absorption);
+  c.inlet_absorption = r.choice<bool>("inlet_absorption", absorption);
+  c.absorption_strip = r.non_negative("absorption_strip");
+  c.absorption_tau = r.non_negative("absorption_tau");
+  if (c.open_boundaries && (c.outlet_absorption || c.inlet_absorption)) {
+    if (!(c.absorption_strip >= 2.0 * c.dp * (1.0 - 1e-9)))
+      r.fail("absorption_strip", "expected a strip width >= 2 dp (the level is a weighted particle count)");
+    if (!(2.0 * c.absorption_strip <= c.outlet_x - c.inlet_x))
+      r.fail("absorption_strip",
+             "expected the inlet and outlet strips not to overlap: 2 absorption_strip <= outlet_x - inlet_x");
+    if (!(c.still_water_level > 0))
+      r.fail("still_water_level", "expected a depth > 0 with absorbing open boundaries (sqrt(g/d))");
+  }
   return c;
 }
 

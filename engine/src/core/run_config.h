@@ -54,6 +54,10 @@ struct RunConfig {
   bool damping = false;
   double damping_x0 = 0, damping_x1 = 0, damping_beta = 0;
   bool damping_x = false, damping_z = false;  // which velocity components are damped
+  // Absorbing (Flather) open boundaries (formats.md section 2.1; physics/absorbing_boundary.h).
+  bool outlet_absorption = false, inlet_absorption = false;
+  double absorption_strip = 0;  // width Ws of the level-measuring strip next to a buffer [m]
+  double absorption_tau = 0;    // low-pass time constant of the measured level [s] (0: none)
 };
 
 // The keys a run.conf must hold, exactly once each.

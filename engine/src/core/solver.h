@@ -40,6 +40,10 @@ struct OpenBoundaryCounters {
                                     // the imposed surface; not in particles())
   double mass_in[2] = {0, 0};       // buffer particles that became fluid
   double mass_out[2] = {0, 0};      // fluid that became buffer or was removed in a buffer
+  // Absorbing open boundaries (physics/absorbing_boundary.h; 0 where off), index as above:
+  double eta_raw[2] = {0, 0};       // measured level minus target at the last step [m]
+  double eta_filtered[2] = {0, 0};  // the same, low-passed (what the correction uses) [m]
+  double du[2] = {0, 0};            // velocity correction now imposed in the buffer [m/s]
 };
 
 struct StepReport {

@@ -50,6 +50,9 @@ struct ObcState {
   ProfileTable current; // U_c(z) imposed at the outlet
   float det_min;        // obc_det_min
   float rho_min, rho_max;
+  // Flather correction added to the imposed velocity of each zone, uniform over the depth
+  // (physics/absorbing_boundary.h; 0 without absorption).
+  float absorb_du[2] = {0.f, 0.f};
 };
 
 WCF_HD inline int zone_of_type(std::uint8_t t) { return t == kOutlet ? 1 : 0; }
@@ -62,11 +65,11 @@ WCF_HD inline float zone_surface(const ObcState& s, int k, double x) {
   return s.inlet.zs[sec];
 }
 
-// Imposed horizontal velocity of zone k at (x, z).
+// Imposed horizontal velocity of zone k at (x, z) (with the absorbing correction, if any).
 WCF_HD inline float zone_velocity(const ObcState& s, int k, double x, double z) {
-  if (k == 1) return profile_linear(s.current, static_cast<float>(z));
+  if (k == 1) return profile_linear(s.current, static_cast<float>(z)) + s.absorb_du[1];
   const int sec = nearest_section(s.inlet, static_cast<float>(x - s.zone[0].x_iface));
-  return inlet_velocity(s.inlet, sec, static_cast<float>(z));
+  return inlet_velocity(s.inlet, sec, static_cast<float>(z)) + s.absorb_du[0];
 }
 
 // Life-cycle decision of one particle between steps (docs/engine.md).
@@ -129,6 +132,16 @@ WCF_HD inline ObcDecision obc_classify_inactive(const ObcState& s, std::uint8_t 
     d.action = kObcActivate;
   return d;
 }
+
+// Refilling: a buffer particle that crosses into the fluid is replaced one buffer width behind
+// it only if no particle of the buffer lies within kObcRefillGap * dp of that site. On a steady
+// inflow the site is a lattice gap (its nearest neighbour is dp away) and is always filled; a
+// particle that came into the buffer from the fluid and leaves it again (oscillating flow under
+// waves, with or without a current) finds the lattice still there and is not replaced, so the
+// buffer cannot accumulate particles.
+constexpr double kObcRefillGap = 0.75;
+
+WCF_HD inline bool obc_site_taken(double dx, double dz, double r) { return dx * dx + dz * dz < r * r; }
 
 // x after a wrap: shifted by W back into the buffer.
 WCF_HD inline double obc_wrapped_x(const BufferZone& b, double x) {

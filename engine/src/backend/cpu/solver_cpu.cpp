@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "neighbour/cell_list.h"
+#include "physics/absorbing_boundary.h"
 #include "physics/damping.h"
 #include "physics/guards.h"
 #include "physics/interaction.h"
@@ -59,6 +60,7 @@ class SolverCpu final : public Solver {
     lim_.rho_max = static_cast<float>(cfg.rho_max);
     obc_ = cfg.open_boundaries;
     if (obc_) setup_open_boundaries();
+    if (obc_) setup_absorption();
     damping_on_ = cfg.damping;
     damp_.x0 = cfg.damping_x0;
     damp_.x1 = cfg.damping_x1;
@@ -71,6 +73,7 @@ class SolverCpu final : public Solver {
   StepReport step(double dt_limit) override {
     StepReport rep;
     manage_particles();
+    if (absorbing_) update_absorption();
     const Index n = static_cast<Index>(ps_.size());
 
     // ---- predictor: forces at t^n (cell list built by manage_particles)
@@ -127,6 +130,7 @@ class SolverCpu final : public Solver {
     if (damping_on_) apply_damping_zone(dt);  // Eqs. (31)-(32)
     if (obc_) advance_inactive(t_ + 0.5 * dt, dt);
     t_ += dt;
+    absorb_dt_ = dt;  // the low pass of the next level measurement spans this step
     ++step_;
     rep.dt = dt;
     rep.pairs = pairs;
@@ -225,7 +229,70 @@ class SolverCpu final : public Solver {
     s.det_min = static_cast<float>(cfg_.obc_det_min);
     s.rho_min = static_cast<float>(cfg_.rho_min);
     s.rho_max = static_cast<float>(cfg_.rho_max);
+    s.absorb_du[0] = static_cast<float>(counters_.du[0]);
+    s.absorb_du[1] = static_cast<float>(counters_.du[1]);
     return s;
+  }
+
+  // ------------------------------------------------ absorbing open boundaries
+  // (physics/absorbing_boundary.h; docs/engine.md "Absorbing open boundaries")
+
+  // Inlet target level eta_theory - d: the series' innermost section (largest x_sections).
+  double inlet_target_eta(double t) const {
+    if (!obc_in_.has_inlet) return 0.0;
+    const InletFrame f = obc_in_.inlet.frame_at(t);
+    int inner = 0;
+    for (int s = 1; s < f.n_sections; ++s)
+      if (f.x_sections[s] > f.x_sections[inner]) inner = s;
+    return static_cast<double>(f.zs[inner]) - cfg_.still_water_level;
+  }
+
+  // Column heights of both strips: a reduction of strip_weight over fluid particles.
+  void strip_heights(double h[2]) const {
+    const Index n = static_cast<Index>(ps_.size());
+    const AbsorbingStrip s0 = strips_[0], s1 = strips_[1];
+    double w0 = 0, w1 = 0;
+#pragma omp parallel for schedule(static) reduction(+ : w0, w1)
+    for (Index a = 0; a < n; ++a) {
+      if (ps_.type[a] != kFluid) continue;
+      w0 += strip_weight(s0, ps_.x[a]);
+      w1 += strip_weight(s1, ps_.x[a]);
+    }
+    h[0] = strip_column_height(w0, cfg_.dp);
+    h[1] = strip_column_height(w1, cfg_.dp);
+  }
+
+  // At start: the strips and their column heights at t = 0, which represent the still level
+  // (this takes out the lattice's representation of d, off by up to dp/2 when d/dp is not an
+  // integer; a bias of dp/2 would otherwise impose sqrt(g/d) dp/2 at the buffer).
+  void setup_absorption() {
+    absorb_[0] = cfg_.inlet_absorption;
+    absorb_[1] = cfg_.outlet_absorption;
+    absorbing_ = absorb_[0] || absorb_[1];
+    if (!absorbing_) return;
+    strips_[0] = AbsorbingStrip{cfg_.inlet_x, 1.0, cfg_.absorption_strip};
+    strips_[1] = AbsorbingStrip{cfg_.outlet_x, -1.0, cfg_.absorption_strip};
+    strip_heights(h0_);
+    target0_[0] = inlet_target_eta(0.0);
+    target0_[1] = cfg_.outlet_level - cfg_.still_water_level;
+  }
+
+  // Before each step (after the life cycle): measure both levels, low-pass them over the step
+  // just taken, and set the Flather corrections used by every imposed velocity of this step.
+  void update_absorption() {
+    double h[2];
+    strip_heights(h);
+    const double target[2] = {inlet_target_eta(t_), cfg_.outlet_level - cfg_.still_water_level};
+    for (int k = 0; k < 2; ++k) {
+      if (!absorb_[k]) continue;
+      // eta - eta_target, with eta = H - H(0) + target(0)
+      const double raw = (h[k] - h0_[k]) - (target[k] - target0_[k]);
+      counters_.eta_raw[k] = raw;
+      counters_.eta_filtered[k] =
+          low_pass(counters_.eta_filtered[k], raw, absorb_dt_, cfg_.absorption_tau);
+      counters_.du[k] = flather_correction(zones_[k].normal, cfg_.gravity, cfg_.still_water_level,
+                                           counters_.eta_filtered[k], 0.0);
+    }
   }
 
   static bool is_buffer(std::uint8_t t) { return t == kInlet || t == kOutlet; }
@@ -306,6 +373,19 @@ class SolverCpu final : public Solver {
     index_buffers();
   }
 
+  struct Site {
+    double x, z;
+    int zone;
+  };
+
+  // No buffer particle of zone k closer than obc_refill_gap * dp to (x, z).
+  bool site_free(int k, double x, double z) const {
+    const double r = kObcRefillGap * cfg_.dp;
+    for (const Site& o : occupied_)
+      if (o.zone == k && obc_site_taken(o.x - x, o.z - z, r)) return false;
+    return true;
+  }
+
   std::uint32_t new_id() {
     if (next_id_ > 0xffffffffull) throw std::runtime_error("particle ids exhausted (32 bits)");
     return static_cast<std::uint32_t>(next_id_++);
@@ -349,6 +429,16 @@ class SolverCpu final : public Solver {
     inactive_.resize(w);
     if (changes == 0 && pending_.size() == 0) return;
     const double m = cfg_.mass_fluid;
+    // Buffer sites taken before the changes: the buffer particles that stay (active and
+    // inactive). A particle crossing into the fluid is replaced at the back of its buffer only
+    // where that site is free (obc_site_free), so particles that entered the buffer from the
+    // fluid and cross back (oscillating flow under waves) do not breed new buffer particles.
+    occupied_.clear();
+    for (Index a = 0; a < n; ++a)
+      if (is_buffer(ps_.type[a]) && act_[a].action == kObcKeep)
+        occupied_.push_back({ps_.x[a], ps_.z[a], zone_of_type(ps_.type[a])});
+    for (std::size_t r = 0; r < inactive_.size(); ++r)
+      occupied_.push_back({inactive_.x[r], inactive_.z[r], zone_of_type(inactive_.type[r])});
     w = 0;
     for (Index a = 0; a < n; ++a) {
       const ObcDecision d = act_[a];
@@ -360,9 +450,11 @@ class SolverCpu final : public Solver {
           counters_.mass_in[k] += m;
           const double xn = ps_.x[a] - zones_[k].normal * zones_[k].width;
           const double zn = ps_.z[a];
+          if (!site_free(k, xn, zn)) break;
           ParticleSet& dst = zn < zone_surface(st, k, xn) ? pending_ : inactive_;
           dst.push_back(new_id(), type_of_zone(k), xn, zn, zone_velocity(st, k, xn, zn), 0.f,
                         ps_.rho[a]);
+          occupied_.push_back({xn, zn, k});
           ++created_;
           break;
         }
@@ -562,6 +654,7 @@ class SolverCpu final : public Solver {
   double t_ = 0;
   std::uint64_t step_ = 0;
   std::uint64_t created_ = 0, removed_ = 0;
+  std::vector<Site> occupied_;  // buffer sites during the life-cycle pass (reused)
   // open boundaries and damping
   OpenBoundaryInputs obc_in_;
   bool obc_ = false, damping_on_ = false;
@@ -573,6 +666,10 @@ class SolverCpu final : public Solver {
   std::vector<ObcDecision> act_;
   std::uint64_t next_id_ = 0;
   OpenBoundaryCounters counters_;
+  bool absorbing_ = false, absorb_[2] = {false, false};
+  AbsorbingStrip strips_[2];
+  double h0_[2] = {0, 0}, target0_[2] = {0, 0};
+  double absorb_dt_ = 0;  // step just taken (0 before the first)
   // state at t^n (symplectic scheme) and per-evaluation work arrays
   std::vector<double> x0_, z0_;
   std::vector<float> vx0_, vz0_, rho0_, p_, c_, ax_, az_, drho_;

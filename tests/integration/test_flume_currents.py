@@ -1,0 +1,96 @@
+"""Issue 4: currents alone through the open-boundary flume (CPU backend, coarse and short for CI).
+
+Paper tests 4a/4b (uniform current, following and opposing) and 5a (linearly sheared), at
+dp = 0.1 m (d/dp = 15) and c0 = 40 m/s (10.4 sqrt(g d); Mach 0.004) instead of the paper's
+dp = 0.02 m and 109.6 m/s, for 6 s, mean over the window 2-6 s (after the spin-up of the first
+~1 s). Measured at mid-domain, x = 5.5 m, with the first-order corrected velocity gauge.
+
+Tolerances (issue 4):
+- uniform current: the depth-mean u within 5 % of the target;
+- linear shear: the mean profile within 5 % of |U_s| at every height 0.05 d .. 0.95 d;
+- particle count steady: the fluid count within 3 % of the initial one at every output
+  (about 2 particle layers of the 15);
+- mass bookkeeping closes exactly: mass_fluid(t) - mass_fluid(0) = sum(in) - sum(out).
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from postproc.compare import current_error, mean_current_profile
+from postproc.reference import load_reference
+from postproc.runconf import KernelParams, read_run_conf
+
+from integration_lib import CASES, gencase, run_engine
+
+COARSE = ("particles.dp=0.1", "constants.c0=40", "run.t_end=6", "run.dt_out=0.25")
+WINDOW = (2.0, 6.0)
+X_MID = 5.5
+
+
+def run(tmp_path_factory, name: str, *extra: str) -> Path:
+    case = gencase(CASES / "paper" / f"{name}.xml", tmp_path_factory.mktemp(name) / "case",
+                   *COARSE, *extra)
+    run_engine(case)
+    return case
+
+
+def profile(case: Path) -> tuple[pd.DataFrame, float]:
+    params = KernelParams.from_conf(read_run_conf(case / "run.conf"))
+    prof = mean_current_profile(case, load_reference(case), X_MID, *WINDOW, params)
+    us = json.loads((case / "case.json").read_text())["current"]["surface_velocity"]
+    return prof, us
+
+
+def log(case: Path) -> pd.DataFrame:
+    return pd.read_csv(case / "out" / "log.csv")
+
+
+@pytest.fixture(scope="module", params=["test04a_uniform_current_following",
+                                        "test04b_uniform_current_opposing"])
+def uniform(request, tmp_path_factory) -> Path:
+    return run(tmp_path_factory, request.param)
+
+
+@pytest.fixture(scope="module")
+def sheared(tmp_path_factory) -> Path:
+    return run(tmp_path_factory, "test05a_linear_shear_following")
+
+
+def test_uniform_current_depth_mean_within_5_percent(uniform: Path) -> None:
+    prof, us = profile(uniform)
+    depth_mean = float(prof["u_mean"].mean())
+    assert depth_mean == pytest.approx(us, rel=0.05), prof.to_string()
+
+
+def test_linear_shear_profile_within_5_percent(sheared: Path) -> None:
+    prof, us = profile(sheared)
+    err = current_error(prof, us)
+    assert err < 0.05, f"max |mean u - U_c| / |U_s| = {err:.3f}\n{prof.to_string()}"
+
+
+def check_count_and_mass_balance(case: Path) -> None:
+    lg = log(case)
+    n0 = lg["n_fluid"].iloc[0]
+    assert (np.abs(lg["n_fluid"] - n0) <= 0.03 * n0).all(), lg[["time", "n_fluid"]].to_string()
+    inflow = lg["mass_in_inlet"] + lg["mass_in_outlet"]
+    outflow = lg["mass_out_inlet"] + lg["mass_out_outlet"]
+    balance = lg["mass_fluid"] - lg["mass_fluid"].iloc[0] - (inflow - outflow)
+    m = float(read_run_conf(case / "run.conf").get_float("mass_fluid"))
+    assert np.abs(balance).max() < 1e-6 * m
+    # the current really crosses the flume: about rho |U| d t in and out
+    expected = 1000.0 * abs(np.mean(profile(case)[0]["u_target"])) * 1.5 * lg["time"].iloc[-1]
+    assert inflow.iloc[-1] == pytest.approx(expected, rel=0.1)
+    assert outflow.iloc[-1] == pytest.approx(expected, rel=0.1)
+
+
+def test_uniform_current_count_steady_and_mass_balance_exact(uniform: Path) -> None:
+    check_count_and_mass_balance(uniform)
+
+
+def test_sheared_current_count_steady_and_mass_balance_exact(sheared: Path) -> None:
+    check_count_and_mass_balance(sheared)
