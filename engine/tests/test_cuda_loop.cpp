@@ -240,39 +240,12 @@ TEST(CudaLoop, GuardsMatchCpu) {
 
 namespace {
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 // run.conf of a tank case (every key of formats.md section 2; open boundaries and damping off).
 void write_case(const fs::path& dir, const RunConfig& c, const ParticleSet& ps) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream f(dir / "run.conf");
-  f.precision(17);
-  f << "format = " << c.format << "\ncase_name = " << c.case_name
-    << "\nparticles_file = " << c.particles_file << "\ngravity = " << c.gravity
-    << "\nrho0 = " << c.rho0 << "\nc0 = " << c.c0
-    << "\neos = " << (c.eos == EosKind::morris ? "morris" : "tait")
-    << "\ntait_gamma = " << c.tait_gamma << "\ndp = " << c.dp << "\nh = " << c.h
-    << "\nmass_fluid = " << c.mass_fluid << "\nmass_boundary = " << c.mass_boundary
-    << "\nvisc_alpha = " << c.visc_alpha << "\nvisc_boundary_factor = " << c.visc_boundary_factor
-    << "\ndensity_diffusion = "
-    << (c.density_diffusion == DiffusionKind::fourtakas ? "fourtakas" : "none")
-    << "\ndelta = " << c.delta << "\nboundary = " << (c.boundary == BoundaryKind::mdbc ? "mdbc" : "dbc")
-    << "\nmdbc_det_min = " << c.mdbc_det_min << "\ncfl = " << c.cfl
-    << "\nstill_water_level = " << c.still_water_level << "\ndomain_xmin = " << c.domain_xmin
-    << "\ndomain_xmax = " << c.domain_xmax << "\ndomain_zmin = " << c.domain_zmin
-    << "\ndomain_zmax = " << c.domain_zmax << "\nrho_min = " << c.rho_min
-    << "\nrho_max = " << c.rho_max << "\nt_end = " << c.t_end << "\ndt_out = " << c.dt_out
-    << "\noutput_fields = " << join(c.output_fields) << "\nthreads = " << c.threads
-    << "\nopen_boundaries = off\ninlet_x = 0\noutlet_x = 0\nbuffer_layers = 0\ninlet_file = none"
-    << "\ncurrent_file = none\noutlet_level = " << c.still_water_level << "\nobc_det_min = 0.001"
-    << "\ndamping = off\ndamping_x0 = 0\ndamping_x1 = 0\ndamping_beta = 10"
-    << "\ndamping_components = xz"
-    << "\noutlet_absorption = none\ninlet_absorption = none\nabsorption_strip = 0\nabsorption_tau = 0\n";
+  f << format_run_config(c);
   f.close();
   write_snapshot((dir / "particles.bin").string(), ps, nullptr,
                  {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);

@@ -164,3 +164,29 @@ TEST(RunConfig, RejectsAbsorptionStripOutsideItsBounds) {
   EXPECT_NE(wide.find("not to overlap"), std::string::npos) << wide;
   EXPECT_EQ(error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.5")), "");
 }
+
+TEST(RunConfig, FormatRoundTripsEveryKey) {
+  RunConfig c = parse_run_config(kValid, "valid");
+  c.open_boundaries = true;
+  c.inlet_x = 0;
+  c.outlet_x = 11;
+  c.buffer_layers = 8;
+  c.inlet_file = "inlet.dat";
+  c.damping = true;
+  c.damping_x0 = 1;
+  c.damping_x1 = 2;
+  c.damping_x = false;
+  c.damping_z = true;
+  c.outlet_absorption = true;
+  c.absorption_strip = 0.1;
+  c.visc_boundary_factor = 0.25;
+  const RunConfig r = parse_run_config(format_run_config(c), "formatted");
+  EXPECT_EQ(format_run_config(r), format_run_config(c));
+  EXPECT_TRUE(r.open_boundaries && r.damping && r.outlet_absorption && !r.inlet_absorption);
+  EXPECT_EQ(r.inlet_file, "inlet.dat");
+  EXPECT_TRUE(r.current_file.empty());
+  EXPECT_TRUE(r.damping_z && !r.damping_x);
+  EXPECT_DOUBLE_EQ(r.visc_boundary_factor, 0.25);
+  EXPECT_DOUBLE_EQ(r.h, c.h);
+  EXPECT_EQ(r.output_fields, c.output_fields);
+}

@@ -22,15 +22,13 @@ Mean-current error: max over heights 0.05 d .. 0.95 d of |mean u - U_c| / |U_s|.
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
-from .gauges import FluidCloud, SurfaceMethod, surface_profile, velocity_at_points
+from .gauges import SurfaceMethod, surface_profile, velocity_at_points
 from .reference import CaseReference, load_reference
 from .rmse import rmse_eta, rmse_profile
 from .runconf import KernelParams, read_run_conf

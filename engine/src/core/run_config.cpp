@@ -248,6 +248,44 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   return c;
 }
 
+std::string format_run_config(const RunConfig& c) {
+  std::ostringstream f;
+  f.precision(17);
+  auto on_off = [](bool b) { return b ? "on" : "off"; };
+  auto file_or_none = [](const std::string& s) { return s.empty() ? std::string("none") : s; };
+  std::string fields;
+  for (const auto& x : c.output_fields) fields += (fields.empty() ? "" : ",") + x;
+  const char* comps = c.damping_x && !c.damping_z ? "x" : (!c.damping_x && c.damping_z ? "z" : "xz");
+  f << "format = " << c.format << "\ncase_name = " << c.case_name
+    << "\nparticles_file = " << c.particles_file << "\ngravity = " << c.gravity
+    << "\nrho0 = " << c.rho0 << "\nc0 = " << c.c0
+    << "\neos = " << (c.eos == EosKind::morris ? "morris" : "tait")
+    << "\ntait_gamma = " << c.tait_gamma << "\ndp = " << c.dp << "\nh = " << c.h
+    << "\nmass_fluid = " << c.mass_fluid << "\nmass_boundary = " << c.mass_boundary
+    << "\nvisc_alpha = " << c.visc_alpha << "\nvisc_boundary_factor = " << c.visc_boundary_factor
+    << "\ndensity_diffusion = "
+    << (c.density_diffusion == DiffusionKind::fourtakas ? "fourtakas" : "none")
+    << "\ndelta = " << c.delta << "\nboundary = " << (c.boundary == BoundaryKind::mdbc ? "mdbc" : "dbc")
+    << "\nmdbc_det_min = " << c.mdbc_det_min << "\ncfl = " << c.cfl
+    << "\nstill_water_level = " << c.still_water_level << "\ndomain_xmin = " << c.domain_xmin
+    << "\ndomain_xmax = " << c.domain_xmax << "\ndomain_zmin = " << c.domain_zmin
+    << "\ndomain_zmax = " << c.domain_zmax << "\nrho_min = " << c.rho_min
+    << "\nrho_max = " << c.rho_max << "\nt_end = " << c.t_end << "\ndt_out = " << c.dt_out
+    << "\noutput_fields = " << fields << "\nthreads = " << c.threads
+    << "\nopen_boundaries = " << on_off(c.open_boundaries) << "\ninlet_x = " << c.inlet_x
+    << "\noutlet_x = " << c.outlet_x << "\nbuffer_layers = " << c.buffer_layers
+    << "\ninlet_file = " << file_or_none(c.inlet_file)
+    << "\ncurrent_file = " << file_or_none(c.current_file) << "\noutlet_level = " << c.outlet_level
+    << "\nobc_det_min = " << c.obc_det_min << "\ndamping = " << on_off(c.damping)
+    << "\ndamping_x0 = " << c.damping_x0 << "\ndamping_x1 = " << c.damping_x1
+    << "\ndamping_beta = " << c.damping_beta << "\ndamping_components = " << comps
+    << "\noutlet_absorption = " << (c.outlet_absorption ? "flather" : "none")
+    << "\ninlet_absorption = " << (c.inlet_absorption ? "flather" : "none")
+    << "\nabsorption_strip = " << c.absorption_strip << "\nabsorption_tau = " << c.absorption_tau
+    << "\n";
+  return f.str();
+}
+
 RunConfig read_run_config(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path + ": cannot open the run configuration");

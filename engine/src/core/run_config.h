@@ -67,6 +67,10 @@ const std::vector<std::string>& run_config_keys();
 // ("FILE:LINE: key 'k': ..."). Throws InputError.
 RunConfig parse_run_config(const std::string& text, const std::string& source);
 
+// The text of a run.conf holding every key of `c` (the inverse of parse_run_config; used by
+// tests and tools that build a case in process).
+std::string format_run_config(const RunConfig& c);
+
 // Read and parse a file. Throws InputError (also when the file cannot be read).
 RunConfig read_run_config(const std::string& path);
 
