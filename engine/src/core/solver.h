@@ -33,6 +33,25 @@ struct Instability {
   std::string describe() const;
 };
 
+// The instability record of particle a of a particle set (CPU and GPU backends alike).
+template <class Particles>
+Instability instability_of(const Particles& ps, std::size_t a, Fault f, double t,
+                           std::uint64_t step, double dt) {
+  Instability in;
+  in.fault = f;
+  in.id = ps.id[a];
+  in.type = ps.type[a];
+  in.x = ps.x[a];
+  in.z = ps.z[a];
+  in.vx = ps.vx[a];
+  in.vz = ps.vz[a];
+  in.rho = ps.rho[a];
+  in.t = t;
+  in.step = step;
+  in.dt = dt;
+  return in;
+}
+
 // Open-boundary bookkeeping (docs/engine.md, "Open boundaries and damping"). Masses are
 // cumulative since t = 0, per unit width [kg/m]; index 0 the inlet, 1 the outlet.
 struct OpenBoundaryCounters {

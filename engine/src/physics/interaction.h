@@ -106,17 +106,16 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
   return r;
 }
 
-// mDBC sums at the ghost node of boundary particle a (fluid-like neighbours only).
-template <class Phys>
-WCF_HD inline MdbcSums mdbc_ghost_sums(std::uint32_t a, const ParticleView& P,
-                                       const CellGridView& G, const Phys& ph) {
-  const double xg = P.x[a] + P.gx[a];
-  const double zg = P.z[a] + P.gz[a];
+// Liu-Liu sums (mdbc.h) at a ghost node (xg, zg) over the neighbours b with accept(type_b):
+// the one gather behind both the mDBC boundary density and the open-boundary buffer density.
+template <class Phys, class Accept>
+WCF_HD inline MdbcSums ghost_node_sums(double xg, double zg, const ParticleView& P,
+                                       const CellGridView& G, const Phys& ph, Accept accept) {
   const float support2 = ph.kernel.support2;
   MdbcSums s;
   G.for_each_candidate(xg, zg, [&](std::uint32_t b) {
     const std::uint8_t tb = P.type[b];
-    if (!is_fluid_like(tb)) return;
+    if (!accept(tb)) return;
     const float dx = static_cast<float>(xg - P.x[b]);  // x_g - x_b
     const float dz = static_cast<float>(zg - P.z[b]);
     const float r2 = dx * dx + dz * dz;
@@ -128,6 +127,14 @@ WCF_HD inline MdbcSums mdbc_ghost_sums(std::uint32_t a, const ParticleView& P,
     s.add(ph.mass[tb] / rhob, rhob, -dx, -dz, w, f * dx, f * dz);
   });
   return s;
+}
+
+// mDBC sums at the ghost node of boundary particle a (fluid-like neighbours only).
+template <class Phys>
+WCF_HD inline MdbcSums mdbc_ghost_sums(std::uint32_t a, const ParticleView& P,
+                                       const CellGridView& G, const Phys& ph) {
+  return ghost_node_sums(P.x[a] + P.gx[a], P.z[a] + P.gz[a], P, G, ph,
+                         [](std::uint8_t t) { return is_fluid_like(t); });
 }
 
 // mDBC density of boundary particle a (clamped to >= rho0).

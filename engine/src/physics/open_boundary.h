@@ -152,22 +152,7 @@ WCF_HD inline double obc_wrapped_x(const BufferZone& b, double x) {
 template <class Phys>
 WCF_HD inline MdbcSums buffer_ghost_sums(double xg, double zg, const ParticleView& P,
                                          const CellGridView& G, const Phys& ph) {
-  const float support2 = ph.kernel.support2;
-  const float vol_mass = ph.mass[kFluid];
-  MdbcSums s;
-  G.for_each_candidate(xg, zg, [&](std::uint32_t b) {
-    if (P.type[b] != kFluid) return;
-    const float dx = static_cast<float>(xg - P.x[b]);  // x_g - x_b
-    const float dz = static_cast<float>(zg - P.z[b]);
-    const float r2 = dx * dx + dz * dz;
-    if (r2 >= support2) return;
-    const float r = sqrtf(r2);
-    const float w = ph.kernel.w(r);
-    const float f = ph.kernel.grad_factor(r);
-    const float rhob = P.rho[b];
-    s.add(vol_mass / rhob, rhob, -dx, -dz, w, f * dx, f * dz);
-  });
-  return s;
+  return ghost_node_sums(xg, zg, P, G, ph, [](std::uint8_t t) { return t == kFluid; });
 }
 
 // Hydrostatic density under the surface zs (rho0 at and above it).

@@ -598,17 +598,7 @@ class SolverCpu final : public Solver {
   }
 
   void fill_instability(Instability& in, std::size_t a, Fault f, double dt) const {
-    in.fault = f;
-    in.id = ps_.id[a];
-    in.type = ps_.type[a];
-    in.x = ps_.x[a];
-    in.z = ps_.z[a];
-    in.vx = ps_.vx[a];
-    in.vz = ps_.vz[a];
-    in.rho = ps_.rho[a];
-    in.t = t_;
-    in.step = step_;
-    in.dt = dt;
+    in = instability_of(ps_, a, f, t_, step_, dt);
   }
 
   // The particle with the largest acceleration limits dt: report it.
