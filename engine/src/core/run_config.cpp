@@ -9,7 +9,6 @@
 #include <sstream>
 
 namespace wcf {
-namespace {
 
 std::string trim(const std::string& s) {
   const char* ws = " \t\r\n";
@@ -18,6 +17,8 @@ std::string trim(const std::string& s) {
   const auto e = s.find_last_not_of(ws);
   return s.substr(b, e - b + 1);
 }
+
+namespace {
 
 struct Entry {
   std::string value;

@@ -60,6 +60,9 @@ struct RunConfig {
   double absorption_tau = 0;    // low-pass time constant of the measured level [s] (0: none)
 };
 
+// s without leading and trailing white space (shared by the text readers of the case directory).
+std::string trim(const std::string& s);
+
 // The keys a run.conf must hold, exactly once each.
 const std::vector<std::string>& run_config_keys();
 

@@ -12,14 +12,6 @@
 namespace wcf {
 namespace {
 
-std::string trim(const std::string& s) {
-  const char* ws = " \t\r\n";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
-}
-
 bool parse_real(const std::string& s, double& v) {
   errno = 0;
   char* end = nullptr;
