@@ -28,6 +28,18 @@ target_include_directories(wcf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wcf_core PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(wcf_core PRIVATE -Wall -Wextra)
 
+# Features compiled out, for the benchmark of scripts/bench-features (src/core/features.h).
+set(WCF_COMPILE_OUT "" CACHE STRING "Features to compile out: open_boundaries;damping (benchmarks)")
+foreach(f IN LISTS WCF_COMPILE_OUT)
+  if(f STREQUAL "open_boundaries")
+    target_compile_definitions(wcf_core PUBLIC WCF_NO_OPEN_BOUNDARIES=1)
+  elseif(f STREQUAL "damping")
+    target_compile_definitions(wcf_core PUBLIC WCF_NO_DAMPING=1)
+  else()
+    message(FATAL_ERROR "WCF_COMPILE_OUT: unknown feature '${f}' (expected open_boundaries, damping)")
+  endif()
+endforeach()
+
 # ---- CUDA backend: sm_90 (the full time loop on one GPU, docs/performance.md)
 set(WCF_HAVE_CUDA OFF)
 if(NOT WCF_ENABLE_CUDA STREQUAL "OFF")

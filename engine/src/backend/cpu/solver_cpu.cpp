@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/features.h"
 #include "neighbour/cell_list.h"
 #include "physics/absorbing_boundary.h"
 #include "physics/damping.h"
@@ -43,6 +44,7 @@ class SolverCpu final : public Solver {
   SolverCpu(const RunConfig& cfg, ParticleSet ps, const Phys& ph, const OpenBoundaryInputs& obc)
       : cfg_(cfg), ps_(std::move(ps)), ph_(ph), obc_in_(obc) {
     if (ps_.size() >= 0xffffffffull) throw InputError("too many particles for 32-bit indices");
+    require_features(cfg);
     for (std::size_t i = 0; i < ps_.size(); ++i) {
       if (ps_.type[i] == kBoundary) {  // fixed boundary: v = 0 always
         ps_.vx[i] = 0.f;
@@ -58,10 +60,10 @@ class SolverCpu final : public Solver {
     lim_.zmax = cfg.domain_zmax;
     lim_.rho_min = static_cast<float>(cfg.rho_min);
     lim_.rho_max = static_cast<float>(cfg.rho_max);
-    obc_ = cfg.open_boundaries;
-    if (obc_) setup_open_boundaries();
-    if (obc_) setup_absorption();
-    damping_on_ = cfg.damping;
+    obc_ = kHaveOpenBoundaries && cfg.open_boundaries;
+    if (obc_on()) setup_open_boundaries();
+    if (obc_on()) setup_absorption();
+    damping_on_ = kHaveDamping && cfg.damping;
     damp_.x0 = cfg.damping_x0;
     damp_.x1 = cfg.damping_x1;
     damp_.beta = static_cast<float>(cfg.damping_beta);
@@ -73,7 +75,7 @@ class SolverCpu final : public Solver {
   StepReport step(double dt_limit) override {
     StepReport rep;
     manage_particles();
-    if (absorbing_) update_absorption();
+    if (kHaveOpenBoundaries && absorbing_) update_absorption();
     const Index n = static_cast<Index>(ps_.size());
 
     // ---- predictor: forces at t^n (cell list built by manage_particles)
@@ -127,8 +129,8 @@ class SolverCpu final : public Solver {
       ps_.vz[a] = s.vz;
       ps_.rho[a] = s.rho;
     }
-    if (damping_on_) apply_damping_zone(dt);  // Eqs. (31)-(32)
-    if (obc_) advance_inactive(t_ + 0.5 * dt, dt);
+    if (kHaveDamping && damping_on_) apply_damping_zone(dt);  // Eqs. (31)-(32)
+    if (obc_on()) advance_inactive(t_ + 0.5 * dt, dt);
     t_ += dt;
     absorb_dt_ = dt;  // the low pass of the next level measurement spans this step
     ++step_;
@@ -175,6 +177,9 @@ class SolverCpu final : public Solver {
   std::string name() const override { return "cpu"; }
 
  private:
+  // Open boundaries on (a constant false in a build without them: core/features.h).
+  bool obc_on() const { return kHaveOpenBoundaries && obc_; }
+
   ParticleView view() const {
     return ParticleView{ps_.type.data(), ps_.x.data(), ps_.z.data(), ps_.vx.data(),
                         ps_.vz.data(),   ps_.rho.data(), p_.data(), c_.data(),
@@ -192,7 +197,7 @@ class SolverCpu final : public Solver {
   // they update created_/removed_, resize ps_ and call resize_work(). Then the particles are
   // binned and reordered by cell (cache locality; the order becomes the identity).
   void manage_particles() {
-    if (obc_) open_boundary_life_cycle();
+    if (obc_on()) open_boundary_life_cycle();
     cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
     const auto& order = cells_.order();
     parallel_permute(ps_.id, order, s_u32_);
@@ -205,7 +210,7 @@ class SolverCpu final : public Solver {
     parallel_permute(ps_.gx, order, s_f32_);
     parallel_permute(ps_.gz, order, s_f32_);
     cells_.set_identity_order();
-    if (obc_) index_buffers();
+    if (obc_on()) index_buffers();
   }
 
   // ---------------------------------------------------------------- open boundaries
@@ -487,7 +492,7 @@ class SolverCpu final : public Solver {
   // the buffer values can be written in place. In the corrector the imposed velocity is also
   // the velocity of the step (midpoint rule for the buffer positions: x^{n+1} = x^n + dt u).
   void impose_buffer_conditions(double t, bool corrector) {
-    if (!obc_) return;
+    if (!obc_on()) return;
     const ObcState st = obc_state(t);
     const ParticleView P = view();
     const CellGridView G = cells_.view();
@@ -547,7 +552,7 @@ class SolverCpu final : public Solver {
     }
     std::uint64_t pairs = 0;
     float mu_max = 0.f, acc2_max = 0.f;
-    const bool obc = obc_;
+    const bool obc = obc_on();
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : pairs) \
     reduction(max : mu_max, acc2_max)
     for (Index a = 0; a < n; ++a) {
