@@ -21,6 +21,8 @@ add_library(wcf_core STATIC
   src/neighbour/cell_list.cpp
   src/io/snapshot.cpp
   src/io/run_log.cpp
+  src/io/atomic_file.cpp
+  src/io/checkpoint.cpp
   src/io/inlet_series.cpp
   src/backend/cpu/solver_cpu.cpp
   src/app/simulation.cpp)
@@ -103,11 +105,15 @@ set(WCF_TEST_SOURCES
   tests/test_inlet_series.cpp
   tests/test_damping.cpp
   tests/test_open_boundary.cpp
-  tests/test_open_boundary_run.cpp)
+  tests/test_open_boundary_run.cpp
+  tests/test_restart.cpp)
 if(WCF_HAVE_CUDA)
-  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp)
+  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp tests/test_cuda_obc.cpp)
 endif()
+# replay of the fuzzing corpus and regressions (engine/fuzz, docs/fuzzing.md)
+list(APPEND WCF_TEST_SOURCES tests/test_fuzz_regressions.cpp)
 add_executable(wcf_engine_tests ${WCF_TEST_SOURCES})
+target_compile_definitions(wcf_engine_tests PRIVATE WCF_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 target_link_libraries(wcf_engine_tests PRIVATE wcf_core GTest::gtest GTest::gtest_main)
 if(WCF_HAVE_CUDA)
   target_link_libraries(wcf_engine_tests PRIVATE wcf_cuda)

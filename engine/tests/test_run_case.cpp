@@ -1,6 +1,7 @@
 // End-to-end: case directory -> wcf-engine -> out/ (snapshots, run.log, log.csv), exit codes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,22 @@ TEST(RunCase, BadInputExitsWithTwo) {
   std::ostringstream err2;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err2), kExitBadInput);
   EXPECT_NE(err2.str().find("'gx'"), std::string::npos) << err2.str();
+  // every bad particle is reported, one line each
+  write_run_conf(dir, c);
+  ParticleSet bad = ps;
+  bad.rho[0] = std::nanf("");
+  bad.x[1] = 1e6;
+  bad.id[2] = bad.id[3];
+  write_snapshot((dir / "particles.bin").string(), bad, nullptr,
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0, 0);
+  std::ostringstream err3;
+  EXPECT_EQ(run_case(dir.string(), RunOptions{}, err3), kExitBadInput);
+  const std::string m = err3.str();
+  EXPECT_NE(m.find("particles.bin: 3 problems"), std::string::npos) << m;
+  EXPECT_NE(m.find("particle 0 (id 0, type 0)"), std::string::npos) << m;
+  EXPECT_NE(m.find("particle 1 (id 1, type 0)"), std::string::npos) << m;
+  EXPECT_NE(m.find("particle 3 (id 3, type 0): duplicate id"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(dir / "out" / "snap_00000.bin"));
 }
 
 TEST(RunCase, ExecutableHelpAndMaxSteps) {

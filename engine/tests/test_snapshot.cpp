@@ -1,7 +1,9 @@
 // WCFSNAP v1 snapshot write/read round trip and validation.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -114,5 +116,66 @@ TEST(Snapshot, RejectsTruncatedAndCorruptFiles) {
   write(bad);
   EXPECT_NE(message_of().find("count"), std::string::npos) << message_of();
   EXPECT_NE(message_of().find(path), std::string::npos);
+  fs::remove(path);
+}
+
+// Header checks that run before anything is allocated: a corrupt n cannot exhaust memory;
+// overlapping arrays, a non-zero reserved word and a non-finite time are rejected by name.
+TEST(Snapshot, ValidatesSizesBeforeAllocating) {
+  const ParticleSet ps = sample();
+  const std::string path = tmp_path("snap_sizes.bin");
+  write_snapshot(path, ps, nullptr, {"x", "z"}, 0.0, 0);
+  std::ifstream f(path, std::ios::binary);
+  const std::vector<char> buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  f.close();
+  auto message_of = [&](const std::vector<char>& b) -> std::string {
+    {
+      std::ofstream o(path, std::ios::binary | std::ios::trunc);
+      o.write(b.data(), b.size());
+    }
+    try {
+      read_snapshot(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto put_u64 = [](std::vector<char>& b, std::size_t off, std::uint64_t v) {
+    std::memcpy(b.data() + off, &v, 8);
+  };
+  std::vector<char> bad = buf;
+  put_u64(bad, 16, 1ull << 61);  // n
+  put_u64(bad, 24, (1ull << 61) - 4);  // n_fluid: the counts still sum to n
+  const std::string huge = message_of(bad);
+  EXPECT_NE(huge.find("exceeds the file size"), std::string::npos) << huge;
+  bad = buf;
+  const std::uint64_t off_x = [&] { std::uint64_t v; std::memcpy(&v, buf.data() + 88 + 2 * 32 + 24, 8); return v; }();
+  put_u64(bad, 88 + 3 * 32 + 24, off_x);  // 'z' at the offset of 'x'
+  EXPECT_NE(message_of(bad).find("overlaps that of field 'x'"), std::string::npos) << message_of(bad);
+  bad = buf;
+  bad[84] = 1;
+  EXPECT_NE(message_of(bad).find("reserved header word"), std::string::npos) << message_of(bad);
+  bad = buf;
+  const double nan = std::nan("");
+  std::memcpy(bad.data() + 56, &nan, 8);
+  EXPECT_NE(message_of(bad).find("time is not finite"), std::string::npos) << message_of(bad);
+  EXPECT_EQ(message_of(buf), "");
+  fs::remove(path);
+}
+
+// An interrupted writer leaves only PATH.tmp (removed here), never a partial PATH.
+TEST(Snapshot, WriteLeavesNoTemporaryFile) {
+  const std::string path = tmp_path("snap_atomic.bin");
+  write_snapshot(path, sample(), nullptr, {"x"}, 0.0, 0);
+  EXPECT_TRUE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const std::string missing_dir = tmp_path("no_such_dir") + "/snap.bin";
+  try {
+    write_snapshot(missing_dir, sample(), nullptr, {"x"}, 0.0, 0);
+    ADD_FAILURE() << "writing into a missing directory succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing_dir + ".tmp: cannot create"), std::string::npos)
+        << e.what();
+  }
   fs::remove(path);
 }

@@ -29,8 +29,15 @@ def gencase(case_xml: Path, out: Path, *overrides: str) -> Path:
     return out
 
 
-def run_engine(case_dir: Path, *args: str, expect_rc: int = 0) -> subprocess.CompletedProcess:
-    res = subprocess.run([str(engine_path()), str(case_dir), *args], capture_output=True, text=True)
+def run_engine(case_dir: Path, *args: str, expect_rc: int = 0,
+               durable: bool = False) -> subprocess.CompletedProcess:
+    """Run the engine on a case directory. The tests' tiny cases write many outputs, so by
+    default without fsync (--no-fsync: files are still complete or absent after a kill, only the
+    crash durability is dropped; docs/reliability.md)."""
+    cmd = [str(engine_path()), str(case_dir), *args]
+    if not durable:
+        cmd.append("--no-fsync")
+    res = subprocess.run(cmd, capture_output=True, text=True)
     assert res.returncode == expect_rc, (
         f"engine exit {res.returncode} (expected {expect_rc})\nstdout:\n{res.stdout[-3000:]}\n"
         f"stderr:\n{res.stderr[-3000:]}")

@@ -1,4 +1,6 @@
-// wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--max-steps N]
+// wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--max-steps N] [--restart]
+//            [--progress S] [--no-fsync]
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -9,18 +11,35 @@
 namespace {
 
 const char* kUsage =
-    "usage: wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--max-steps N]\n"
+    "usage: wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--max-steps N] [--restart]\n"
+    "                  [--progress S] [--no-fsync]\n"
     "\n"
     "Weakly compressible SPH engine of the wave-current flume. Reads CASE_DIR/run.conf and\n"
     "the particle file it names (docs/formats.md), writes CASE_DIR/out/: snap_NNNNN.bin at\n"
-    "t = 0 and every dt_out, run.log and log.csv.\n"
+    "t = 0 and every dt_out, run.log, log.csv and checkpoint.bin (the state at the last output\n"
+    "time, for --restart). Every file is written so that a run killed at any instant leaves it\n"
+    "complete or absent (docs/reliability.md).\n"
     "\n"
-    "  --backend cpu|cuda  backend (default cpu; cuda: tanks only, open boundaries not yet)\n"
+    "  --backend cpu|cuda  backend (default cpu). cuda: the whole time loop on one GPU (sm_90),\n"
+    "                      open inlet/outlet buffers, absorption and damping included; no\n"
+    "                      checkpoints / --restart yet\n"
     "  --threads N         OpenMP threads (overrides run.conf 'threads'; 0 = all cores)\n"
-    "  --max-steps N       stop after N time steps (benchmarks)\n"
+    "  --max-steps N       stop when the step counter reaches N (benchmarks; counted from t = 0\n"
+    "                      across restarts)\n"
+    "  --restart           continue from CASE_DIR/out/checkpoint.bin (same case: run.conf and the\n"
+    "                      files it names unchanged); keeps the earlier snapshots and appends to\n"
+    "                      run.log and log.csv. CPU backend: bit-identical to an uninterrupted\n"
+    "                      run with the same thread count\n"
+    "  --progress S        a progress line (t of t_end, %, steps/s, wall, ETA) on stderr and in\n"
+    "                      run.log every S seconds of wall time (default 30; 0 = none)\n"
+    "  --no-fsync          do not sync outputs to disk: files stay complete or absent when the\n"
+    "                      process is killed, not when the machine fails (short test runs)\n"
     "  --help              this text\n"
     "\n"
-    "exit status: 0 success, 2 bad input, 3 instability (message on stderr), 1 other error\n";
+    "exit status: 0 success, 1 other error, 2 bad input (case directory, command line, or the\n"
+    "checkpoint of --restart: absent, corrupt or of another case), 3 instability, 4 an output\n"
+    "file could not be written (disk full, file size limit, out/ not a directory or not\n"
+    "writable; the message names the path; the files written before stay complete)\n";
 
 bool parse_int(const char* s, long long& v) {
   char* end = nullptr;
@@ -63,6 +82,19 @@ int main(int argc, char** argv) {
         return wcf::kExitBadInput;
       }
       opt.max_steps = v;
+    } else if (a == "--no-fsync") {
+      opt.fsync = false;
+    } else if (a == "--restart") {
+      opt.restart = true;
+    } else if (a == "--progress") {
+      const char* s = value("--progress");
+      char* end = nullptr;
+      const double v = std::strtod(s, &end);
+      if (*s == '\0' || *end != '\0' || !(v >= 0) || v > 1e9) {
+        std::cerr << "wcf-engine: error: --progress: expected seconds >= 0, got '" << s << "'\n";
+        return wcf::kExitBadInput;
+      }
+      opt.progress_s = v;
     } else if (!a.empty() && a[0] == '-') {
       std::cerr << "wcf-engine: error: unknown option '" << a << "'\n" << kUsage;
       return wcf::kExitBadInput;
@@ -78,5 +110,8 @@ int main(int argc, char** argv) {
     std::cerr << "wcf-engine: error: CASE_DIR missing\n" << kUsage;
     return wcf::kExitBadInput;
   }
+  // A file size limit (RLIMIT_FSIZE) then fails the write with EFBIG, reported with the path,
+  // instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   return wcf::run_case(case_dir, opt, std::cerr);
 }

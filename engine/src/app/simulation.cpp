@@ -17,6 +17,8 @@
 #include "backend/cuda/solver_cuda.h"  // --backend cuda (issue 5)
 #endif
 #include "core/solver.h"
+#include "io/atomic_file.h"
+#include "io/checkpoint.h"
 #include "io/inlet_series.h"
 #include "io/run_log.h"
 #include "io/snapshot.h"
@@ -25,40 +27,87 @@
 namespace wcf {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Failures of one input file: all are reported, one line each (the first kMaxListed listed).
+class Failures {
+ public:
+  explicit Failures(std::string path) : path_(std::move(path)) {}
+  void add(const std::string& what) {
+    if (lines_.size() < kMaxListed) lines_.push_back(what);
+    ++count_;
+  }
+  void throw_if_any() const {
+    if (count_ == 0) return;
+    std::string msg = path_ + ": " + std::to_string(count_) + " problem" + (count_ > 1 ? "s" : "");
+    for (const auto& l : lines_) msg += "\n  " + path_ + ": " + l;
+    if (count_ > lines_.size())
+      msg += "\n  ... and " + std::to_string(count_ - lines_.size()) + " more";
+    throw InputError(msg);
+  }
+
+ private:
+  static constexpr std::size_t kMaxListed = 20;
+  std::string path_;
+  std::vector<std::string> lines_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace
+
 ParticleSet load_particles(const RunConfig& cfg, const std::string& path) {
-  Snapshot s = read_snapshot(path);
+  Snapshot s = read_snapshot(path);  // header, sizes, field table, types (before allocating)
   std::vector<std::string> required = {"id", "type", "x", "z", "vx", "vz", "rho"};
   if (cfg.boundary == BoundaryKind::mdbc) {
     required.push_back("gx");
     required.push_back("gz");
   }
+  Failures fields(path);
   for (const auto& f : required)
     if (!s.has(f))
-      throw InputError(path + ": required field '" + f + "' is missing" +
-                       ((f == "gx" || f == "gz") ? " (needed by boundary = mdbc)" : ""));
+      fields.add("required field '" + f + "' is missing" +
+                 ((f == "gx" || f == "gz") ? " (needed by boundary = mdbc)" : ""));
+  fields.throw_if_any();
   ParticleSet& ps = s.particles;
   if (ps.size() == 0) throw InputError(path + ": no particles");
+  if (ps.size() >= 0xffffffffull)
+    throw InputError(path + ": " + std::to_string(ps.size()) + " particles: too many for 32-bit indices");
   GuardLimits lim{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
                   static_cast<float>(cfg.rho_min), static_cast<float>(cfg.rho_max)};
   std::unordered_set<std::uint32_t> ids;
   ids.reserve(ps.size());
+  Failures bad(path);
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    const std::string who = path + ": particle " + std::to_string(i) + " (id " +
+    const std::string who = "particle " + std::to_string(i) + " (id " +
                             std::to_string(ps.id[i]) + ", type " + std::to_string(ps.type[i]) + ")";
-    if (!ids.insert(ps.id[i]).second) throw InputError(who + ": duplicate id");
+    if (!ids.insert(ps.id[i]).second) bad.add(who + ": duplicate id");
     const Fault f = check_particle(lim, ps.type[i], ps.x[i], ps.z[i], ps.vx[i], ps.vz[i], ps.rho[i]);
     if (f != Fault::none)
-      throw InputError(who + " at (" + std::to_string(ps.x[i]) + ", " + std::to_string(ps.z[i]) +
-                       "), rho " + std::to_string(ps.rho[i]) + ": " + fault_name(f) +
-                       " in the initial state");
-    if (!(ps.rho[i] > 0.f)) throw InputError(who + ": density must be > 0");
+      bad.add(who + " at (" + std::to_string(ps.x[i]) + ", " + std::to_string(ps.z[i]) +
+              "), v (" + std::to_string(ps.vx[i]) + ", " + std::to_string(ps.vz[i]) + "), rho " +
+              std::to_string(ps.rho[i]) + ": " + fault_name(f) +
+              " in the initial state (run.conf domain_* [m], rho_min/rho_max [kg/m^3])");
+    else if (!(ps.rho[i] > 0.f))
+      bad.add(who + ": density " + std::to_string(ps.rho[i]) + " kg/m^3 must be > 0");
     if (ps.type[i] == kBoundary && cfg.boundary == BoundaryKind::mdbc &&
         !(finite_value(ps.gx[i]) && finite_value(ps.gz[i]) && (ps.gx[i] != 0.f || ps.gz[i] != 0.f)))
-      throw InputError(who + ": mDBC ghost offset (gx, gz) must be finite and non-zero");
+      bad.add(who + ": mDBC ghost offset (gx, gz) = (" + std::to_string(ps.gx[i]) + ", " +
+              std::to_string(ps.gz[i]) + ") m must be finite and non-zero");
   }
+  bad.throw_if_any();
   if (ps.size() - ps.count_by_type()[kBoundary] == 0)
     throw InputError(path + ": no fluid particles");
   return std::move(s.particles);
+}
+
+std::uint64_t case_hash(const std::string& case_dir, const RunConfig& cfg) {
+  const fs::path dir(case_dir);
+  std::vector<std::string> files = {(dir / "run.conf").string(), (dir / cfg.particles_file).string()};
+  if (cfg.open_boundaries) {
+    if (!cfg.inlet_file.empty()) files.push_back((dir / cfg.inlet_file).string());
+    if (!cfg.current_file.empty()) files.push_back((dir / cfg.current_file).string());
+  }
+  return hash_files(files);
 }
 
 namespace {
@@ -73,6 +122,48 @@ const char* name_of(EosKind e) { return e == EosKind::morris ? "morris" : "tait"
 const char* name_of(DiffusionKind d) { return d == DiffusionKind::fourtakas ? "fourtakas" : "none"; }
 const char* name_of(BoundaryKind b) { return b == BoundaryKind::mdbc ? "mdbc" : "dbc"; }
 
+std::string format_duration(double s) {
+  const long long t = static_cast<long long>(std::llround(std::max(0.0, s)));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+// out/ must be a directory we can create (a file in the way is an output error).
+void prepare_output_directory(const fs::path& out) {
+  std::error_code ec;
+  const auto st = fs::status(out, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw OutputError(out.string() + ": exists and is not a directory (cannot write the outputs)");
+  fs::create_directories(out, ec);
+  if (ec) throw OutputError(out.string() + ": cannot create the output directory: " + ec.message());
+}
+
+// Snapshot index N of "snap_NNNNN.bin", or -1.
+long long snapshot_index(const std::string& n) {
+  if (n.size() < 14 || n.rfind("snap_", 0) != 0 || n.compare(n.size() - 4, 4, ".bin") != 0) return -1;
+  long long k = 0;
+  for (std::size_t i = 5; i + 4 < n.size(); ++i) {
+    if (n[i] < '0' || n[i] > '9') return -1;
+    k = 10 * k + (n[i] - '0');
+  }
+  return k;
+}
+
+// Outputs not covered by the state a run starts from: snapshots with index >= first, every
+// temporary file (*.tmp) and, for a fresh start (first == 0), the checkpoint.
+void remove_outputs_after(const fs::path& out, std::uint64_t first) {
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string n = e.path().filename().string();
+    const long long k = snapshot_index(n);
+    const bool tmp = n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0 &&
+                     (n.rfind("snap_", 0) == 0 || n.rfind("checkpoint", 0) == 0);
+    if ((k >= 0 && static_cast<std::uint64_t>(k) >= first) || tmp ||
+        (first == 0 && n == "checkpoint.bin"))
+      fs::remove(e.path());
+  }
+}
+
 }  // namespace
 
 int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& err) {
@@ -80,6 +171,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   ParticleSet ps;
   OpenBoundaryInputs obc;
   const fs::path dir(case_dir);
+  std::uint64_t chash = 0;
   try {
     if (!fs::is_directory(dir)) throw InputError(case_dir + ": not a directory");
     cfg = read_run_config((dir / "run.conf").string());
@@ -93,12 +185,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
           "--backend cuda: this wcf-engine was built without the CUDA backend (no nvcc when "
           "it was configured). Use --backend cpu.");
 #endif
-    if (opt.backend == "cuda" && (cfg.open_boundaries || cfg.damping))
-      throw InputError(
-          "--backend cuda: open boundaries and damping zones are not on the GPU yet (issue 5, "
-          "second part); this case has " +
-          std::string(cfg.open_boundaries ? "open_boundaries = on" : "damping = on") +
-          ". Use --backend cpu.");
+    chash = case_hash(case_dir, cfg);
   } catch (const InputError& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
     return kExitBadInput;
@@ -115,33 +202,69 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   const fs::path out = dir / "out";
   std::unique_ptr<RunLog> log;
   std::unique_ptr<Solver> solver;
+  const std::string ck_path = (out / "checkpoint.bin").string();
+  Checkpoint ck;
+  const bool resumed = opt.restart;
   try {
-    fs::create_directories(out);
-    for (const auto& e : fs::directory_iterator(out)) {  // stale snapshots of an earlier run
-      const std::string n = e.path().filename().string();
-      if (n.rfind("snap_", 0) == 0 && (n.size() > 4) &&
-          (n.compare(n.size() - 4, 4, ".bin") == 0 || n.compare(n.size() - 4, 4, ".tmp") == 0))
-        fs::remove(e.path());
+    prepare_output_directory(out);
+    if (resumed) {
+      ck = read_checkpoint(ck_path);
+      if (ck.case_hash != chash)
+        throw InputError(ck_path +
+                         ": written for a different case (run.conf, the particle file or the "
+                         "inlet/current files changed since); run without --restart to start over");
+      remove_outputs_after(out, ck.driver.n_snapshots);
+      log = std::make_unique<RunLog>(out.string(), ck.driver.logs);
+    } else {
+      remove_outputs_after(out, 0);
+      log = std::make_unique<RunLog>(out.string());
     }
-    log = std::make_unique<RunLog>(out.string());
 #ifdef WCF_HAVE_CUDA
     if (opt.backend == "cuda") {  // look-ahead: batches of device steps between output times
       cuda::CudaOptions co;
       co.lookahead = true;
       co.max_steps = opt.max_steps;
-      solver = cuda::make_cuda_solver(cfg, std::move(ps), co);
+      solver = cuda::make_cuda_solver(cfg, std::move(ps), co, obc);  // open boundaries too
     } else
 #endif
       solver = make_cpu_solver(cfg, std::move(ps), obc);
+    if (resumed) {
+      if (!solver->supports_restart())
+        throw InputError("--restart: restart is not supported by backend " + solver->name());
+      solver->restore(ck.solver);
+    }
   } catch (const InputError& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    err << "wcf-engine: error: " << e.what() << '\n';
+    return kExitOutput;
   } catch (const std::exception& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
     return kExitFailure;
   }
 
-  {
+  if (resumed) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "wcf-engine: restart %u of case '%s' from %s: t = %.6f s, step %llu, next "
+                  "snapshot snap_%05llu.bin; backend %s, %d threads (the checkpoint: %s, %d "
+                  "threads)%s",
+                  ck.driver.restarts + 1, cfg.case_name.c_str(), ck_path.c_str(), solver->time(),
+                  static_cast<unsigned long long>(solver->step_count()),
+                  static_cast<unsigned long long>(ck.driver.n_snapshots), solver->name().c_str(),
+                  used_threads, ck.backend.c_str(), ck.threads,
+                  ck.threads != used_threads || ck.backend != solver->name()
+                      ? "; not bit-identical to an uninterrupted run (another thread count or "
+                        "backend): equal within round-off only"
+                      : "");
+    try {
+      log->message(buf);
+    } catch (const OutputError& e) {
+      err << "wcf-engine: error: " << e.what() << '\n';
+      return kExitOutput;
+    }
+  } else try {  // a fresh run: the header of run.log
     const auto c = solver->particles().count_by_type();
     char buf[512];
     std::snprintf(buf, sizeof buf,
@@ -181,17 +304,38 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
                     cfg.damping_x ? (cfg.damping_z ? "xz" : "x") : "z");
       log->message(buf);
     }
+    if (!solver->supports_restart())
+      log->message("checkpoints: backend " + solver->name() +
+                   " does not support restart; no out/checkpoint.bin is written");
+  } catch (const OutputError& e) {
+    err << "wcf-engine: error: " << e.what() << '\n';
+    return kExitOutput;
   }
 
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const double wall_before = resumed ? ck.driver.wall_s : 0.0;  // earlier runs of this case
+  auto since_start = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto wall = [&] { return wall_before + since_start(); };
   std::vector<float> pbuf;
   const bool want_p =
       std::find(cfg.output_fields.begin(), cfg.output_fields.end(), "p") != cfg.output_fields.end();
   std::uint64_t n_snap = 0, pairs_total = 0, pairs_since = 0, steps_since = 0;
-  double wall_last = 0, last_dt = 0;
+  double wall_last = wall_before, last_dt = 0;
   std::uint64_t last_row_step = ~0ull;
+  // Output k is due at k * dt_out; the step that reaches or crosses it writes its state.
+  std::uint64_t next_k = 1;
+  std::uint32_t restarts = 0;
+  if (resumed) {
+    n_snap = ck.driver.n_snapshots;
+    pairs_total = ck.driver.interactions;
+    last_dt = ck.driver.last_dt;
+    last_row_step = ck.driver.last_row_step;
+    next_k = ck.driver.next_output;
+    restarts = ck.driver.restarts + 1;
+    ck = Checkpoint{};  // (free the particle copies)
+  }
+  std::uint64_t ck_step = resumed ? solver->step_count() : ~0ull;  // step of the last checkpoint
 
   auto write_row = [&]() {
     const auto c = solver->particles().count_by_type();
@@ -235,15 +379,63 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   auto write_snap = [&]() {
     const ParticleSet& cur = solver->particles();
     if (want_p) solver->pressure(pbuf);
-    write_snapshot(snapshot_name(out, n_snap++), cur, want_p ? &pbuf : nullptr, cfg.output_fields,
-                   solver->time(), solver->step_count());
+    write_snapshot(snapshot_name(out, n_snap), cur, want_p ? &pbuf : nullptr, cfg.output_fields,
+                   solver->time(), solver->step_count(), opt.fsync);
+    ++n_snap;
+  };
+  // After the snapshot and the row of an output time (and at the end): the logs are synced
+  // first, so the sizes the checkpoint records are on disk.
+  auto write_ckpt = [&]() {
+    if (!solver->supports_restart() || ck_step == solver->step_count()) return;
+    if (opt.fsync) log->sync();
+    Checkpoint c;
+    c.case_hash = chash;
+    c.backend = solver->name();
+    c.threads = used_threads;
+    solver->save(c.solver);
+    c.driver.next_output = next_k;
+    c.driver.n_snapshots = n_snap;
+    c.driver.interactions = pairs_total;
+    c.driver.last_row_step = last_row_step;
+    c.driver.last_dt = last_dt;
+    c.driver.wall_s = wall();
+    c.driver.logs = log->sizes();
+    c.driver.restarts = restarts;
+    write_checkpoint(ck_path, c, opt.fsync);
+    ck_step = solver->step_count();
+  };
+
+  // Progress line (stderr and run.log) every progress_s of wall time.
+  const double t_first = solver->time();
+  double next_progress = opt.progress_s, progress_wall = 0;
+  std::uint64_t progress_step = solver->step_count();
+  auto progress = [&]() {
+    if (!(opt.progress_s > 0)) return;
+    const double w = since_start();
+    if (w < next_progress) return;
+    const double t = solver->time();
+    const double rate = (t - t_first) / w;  // simulated s per wall s, this process
+    const double eta = rate > 0 ? (cfg.t_end - t) / rate : -1;
+    const double sps = (solver->step_count() - progress_step) / std::max(w - progress_wall, 1e-9);
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "progress: t = %.4f of %g s (%.1f %%), step %llu, %.1f steps/s, wall %s, ETA %s",
+                  t, cfg.t_end, 100.0 * t / cfg.t_end,
+                  static_cast<unsigned long long>(solver->step_count()), sps,
+                  format_duration(wall()).c_str(), eta >= 0 ? format_duration(eta).c_str() : "?");
+    err << buf << '\n';
+    log->message(buf);
+    progress_wall = w;
+    progress_step = solver->step_count();
+    next_progress = w + opt.progress_s;
   };
 
   try {
-    write_snap();
-    write_row();
-    // Output k is due at k * dt_out; the step that reaches or crosses it writes its state.
-    std::uint64_t next_k = 1;
+    if (!resumed) {
+      write_snap();
+      write_row();
+      write_ckpt();
+    }
     const double tol_out = 1e-9 * cfg.dt_out;
     const double t_stop = cfg.t_end * (1.0 - 1e-12);
     while (solver->time() < t_stop &&
@@ -266,9 +458,12 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
         write_snap();
         write_row();
         next_k = static_cast<std::uint64_t>(std::floor((t + tol_out) / cfg.dt_out)) + 1;
+        write_ckpt();
       }
+      progress();
     }
     if (last_row_step != solver->step_count()) write_row();
+    write_ckpt();
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "wcf-engine: finished at t = %.6f s after %llu steps, %.2f s wall, %llu "
@@ -276,6 +471,20 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
                   solver->time(), static_cast<unsigned long long>(solver->step_count()), wall(),
                   static_cast<unsigned long long>(n_snap), wall() > 0 ? pairs_total / wall() : 0.0);
     log->message(buf);
+  } catch (const OutputError& e) {
+    const std::string msg = std::string("wcf-engine: error: ") + e.what() +
+                            "; the files written before are complete (" + std::to_string(n_snap) +
+                            " snapshots" +
+                            (ck_step != ~0ull ? ", a checkpoint at step " + std::to_string(ck_step) +
+                                                    ": free space and run again with --restart"
+                                              : "") +
+                            ")";
+    err << msg << '\n';
+    try {
+      log->message(msg);
+    } catch (const std::exception&) {
+    }
+    return kExitOutput;
   } catch (const std::exception& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
     return kExitFailure;

@@ -1,6 +1,7 @@
 #include "core/run_config.h"
 
 #include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -20,6 +21,43 @@ std::string trim(const std::string& s) {
 
 namespace {
 
+// At most 80 characters of s, for error messages (a hostile line can be megabytes long).
+std::string excerpt(const std::string& s) {
+  return s.size() <= 80 ? s : s.substr(0, 77) + "...";
+}
+
+// Decimal notation only: strtod would also take hexadecimal ("0x1p3"), which no writer produces
+// and the Python readers reject.
+bool decimal_chars(const std::string& v) {
+  return v.find_first_not_of("0123456789+-.eE") == std::string::npos;
+}
+
+// Whether s is well-formed UTF-8 (formats.md: run.conf is UTF-8 text): no stray continuation
+// bytes, no truncated, overlong or surrogate sequences, nothing above U+10FFFF.
+bool valid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    int len = 0;
+    std::uint32_t cp = 0;
+    if (b < 0x80) { ++i; continue; }
+    if (b >= 0xC2 && b <= 0xDF) { len = 2; cp = b & 0x1F; }
+    else if (b >= 0xE0 && b <= 0xEF) { len = 3; cp = b & 0x0F; }
+    else if (b >= 0xF0 && b <= 0xF4) { len = 4; cp = b & 0x07; }
+    else return false;
+    if (i + len > s.size()) return false;
+    for (int k = 1; k < len; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (c & 0x3F);
+    }
+    if ((len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
+      return false;
+    i += len;
+  }
+  return true;
+}
+
 struct Entry {
   std::string value;
   int line = 0;
@@ -33,7 +71,7 @@ class Reader {
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     const Entry& e = entries_.at(key);
     throw InputError(source_ + ":" + std::to_string(e.line) + ": key '" + key + "': " + what +
-                     " (value '" + e.value + "')");
+                     " (value '" + excerpt(e.value) + "')");
   }
 
   const std::string& str(const std::string& key) const { return entries_.at(key).value; }
@@ -43,7 +81,8 @@ class Reader {
     errno = 0;
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);
-    if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || !std::isfinite(d))
+    if (v.empty() || !decimal_chars(v) || end != v.c_str() + v.size() || errno == ERANGE ||
+        !std::isfinite(d))
       fail(key, "expected a finite real number");
     return d;
   }
@@ -120,6 +159,16 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   int line_no = 0;
   while (std::getline(in, raw)) {
     ++line_no;
+    // text only: a control character (NUL, ...) would e.g. cut a file name short at the OS
+    // (a carriage return only as the end of a CRLF line end)
+    for (std::size_t k = 0; k < raw.size(); ++k) {
+      const auto ch = static_cast<unsigned char>(raw[k]);
+      if ((ch < 0x20 && ch != '\t' && !(ch == '\r' && k + 1 == raw.size())) || ch == 0x7f)
+        throw InputError(source + ":" + std::to_string(line_no) + ": control character (byte " +
+                         std::to_string(ch) + ") in a text line");
+    }
+    if (!valid_utf8(raw))
+      throw InputError(source + ":" + std::to_string(line_no) + ": not UTF-8 text");
     std::string line = raw;
     const auto hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
@@ -128,13 +177,13 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
     const auto eq = line.find('=');
     const std::string where = source + ":" + std::to_string(line_no) + ": ";
     if (eq == std::string::npos)
-      throw InputError(where + "expected 'key = value', got '" + trim(raw) + "'");
+      throw InputError(where + "expected 'key = value', got '" + excerpt(trim(raw)) + "'");
     const std::string key = trim(line.substr(0, eq));
     const std::string value = trim(line.substr(eq + 1));
-    if (key.empty()) throw InputError(where + "empty key in '" + trim(raw) + "'");
+    if (key.empty()) throw InputError(where + "empty key in '" + excerpt(trim(raw)) + "'");
     bool known = false;
     for (const auto& k : keys) known = known || (k == key);
-    if (!known) throw InputError(where + "unknown key '" + key + "'");
+    if (!known) throw InputError(where + "unknown key '" + excerpt(key) + "'");
     auto it = entries.find(key);
     if (it != entries.end())
       throw InputError(where + "duplicate key '" + key + "' (first given on line " +
@@ -186,7 +235,10 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.t_end = r.positive("t_end");
   c.dt_out = r.positive("dt_out");
   {
-    std::stringstream ss(r.str("output_fields"));
+    const std::string& list = r.str("output_fields");
+    if (list.empty() || list.back() == ',')
+      r.fail("output_fields", "expected a comma-separated list of field names");
+    std::stringstream ss(list);
     std::string item;
     while (std::getline(ss, item, ',')) {
       item = trim(item);

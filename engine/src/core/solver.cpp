@@ -1,6 +1,7 @@
 #include "core/solver.h"
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace wcf {
 
@@ -12,6 +13,14 @@ std::string Instability::describe() const {
                 fault_name(fault), id, static_cast<unsigned>(type), x, z, vx, vz, rho, t,
                 static_cast<unsigned long long>(step), dt);
   return buf;
+}
+
+void Solver::save(SolverState&) {
+  throw std::runtime_error("restart is not supported by backend " + name());
+}
+
+void Solver::restore(const SolverState&) {
+  throw std::runtime_error("restart is not supported by backend " + name());
 }
 
 }  // namespace wcf

@@ -65,6 +65,25 @@ struct OpenBoundaryCounters {
   double du[2] = {0, 0};            // velocity correction now imposed in the buffer [m/s]
 };
 
+// The complete dynamic state of a solver between two steps (a checkpoint, io/checkpoint.h):
+// restoring it into a solver built from the same case and continuing gives the same steps as
+// never having stopped. Particle sets are in the solver's memory order: the life cycle and the
+// stable sort by cell at the start of the next step depend on that order, so keeping it makes
+// the continuation bit-identical on the CPU with the same thread count (docs/engine.md
+// "Restart").
+struct SolverState {
+  ParticleSet active;    // particles() (all fields incl. gx, gz)
+  ParticleSet inactive;  // the inactive buffer reservoir (open boundaries; else empty)
+  double t = 0;
+  std::uint64_t step = 0;
+  std::uint64_t created = 0, removed = 0;
+  std::uint64_t next_id = 0;  // id of the next particle created
+  OpenBoundaryCounters counters;  // n_inactive is inactive.size()
+  double last_dt = 0;             // the step just taken (the absorption low pass spans it)
+  double absorb_h0[2] = {0, 0};       // strip column heights at t = 0 (absorption reference)
+  double absorb_target0[2] = {0, 0};  // target levels at t = 0
+};
+
 struct StepReport {
   double dt = 0;           // step taken
   double dt_cfl = 0;       // CFL step before clamping to dt_limit
@@ -91,6 +110,14 @@ class Solver {
   // Open-boundary counters (zero for a backend or case without open boundaries).
   virtual OpenBoundaryCounters open_boundary_counters() const { return {}; }
   virtual std::string name() const = 0;
+  // Checkpoint / restart. A backend that overrides save/restore returns true here; the
+  // defaults throw std::runtime_error "restart is not supported by backend NAME".
+  virtual bool supports_restart() const { return false; }
+  // The state between steps (a device backend downloads it).
+  virtual void save(SolverState& out);
+  // Replace the state of a solver constructed from the same case. Throws InputError when the
+  // state does not fit this solver's case (types, open boundaries off but a reservoir, ...).
+  virtual void restore(const SolverState& in);
 };
 
 }  // namespace wcf

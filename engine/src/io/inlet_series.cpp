@@ -16,7 +16,16 @@ bool parse_real(const std::string& s, double& v) {
   errno = 0;
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(v);
+  // decimal notation only (strtod also takes hexadecimal, which no writer produces)
+  return !s.empty() && s.find_first_not_of("0123456789+-.eE") == std::string::npos &&
+         end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(v);
+}
+
+// v as the engine stores it (float): false when it leaves float's range (inf) or, for
+// `nonzero`, rounds to 0 (a value finite in the file must stay finite and keep its sign).
+bool fits_float(double v, bool nonzero = false) {
+  const float f = static_cast<float>(v);
+  return std::isfinite(f) && (!nonzero || v == 0 || f != 0.0f);
 }
 
 struct HeaderEntry {
@@ -37,7 +46,8 @@ struct DatFile {
   }
   [[noreturn]] void fail_key(const std::string& key, const std::string& what) const {
     const HeaderEntry& e = header.at(key);
-    fail(e.line, "key '" + key + "': " + what + " (value '" + e.value + "')");
+    const std::string v = e.value.size() <= 80 ? e.value : e.value.substr(0, 77) + "...";
+    fail(e.line, "key '" + key + "': " + what + " (value '" + v + "')");
   }
   const std::string& str(const std::string& key) const { return header.at(key).value; }
   double real(const std::string& key) const {
@@ -93,7 +103,7 @@ DatFile parse_dat(const std::string& text, const std::string& source,
       if (eq == std::string::npos) f.fail(line, "expected '# key = value'");
       const std::string key = trim(body.substr(0, eq));
       if (std::find(keys.begin(), keys.end(), key) == keys.end())
-        f.fail(line, "unknown key '" + key + "'");
+        f.fail(line, "unknown key '" + (key.size() <= 80 ? key : key.substr(0, 77) + "...") + "'");
       if (f.header.count(key))
         f.fail(line, "duplicate key '" + key + "' (first on line " +
                          std::to_string(f.header[key].line) + ")");
@@ -110,7 +120,8 @@ DatFile parse_dat(const std::string& text, const std::string& source,
     std::vector<double> row;
     for (std::string w; rs >> w;) {
       double v;
-      if (!parse_real(w, v)) f.fail(line, "expected a finite real number, got '" + w + "'");
+      if (!parse_real(w, v))
+        f.fail(line, "expected a finite real number, got '" + (w.size() <= 80 ? w : w.substr(0, 77) + "...") + "'");
       row.push_back(v);
     }
     f.rows.push_back(std::move(row));
@@ -165,10 +176,13 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
   s.heights = f.real_list("heights");
   if (static_cast<int>(s.heights.size()) != s.n_heights)
     f.fail_key("heights", "expected n_heights = " + std::to_string(s.n_heights) + " values");
+  for (double xs : s.x_sections)
+    if (!fits_float(xs)) f.fail_key("x_sections", "value outside the range of float");
   for (int j = 0; j < s.n_heights; ++j) {
-    if (j > 0 && !(s.heights[j] > s.heights[j - 1]))
-      f.fail_key("heights", "expected strictly increasing heights");
-    if (!(s.heights[j] > 0 && s.heights[j] < s.still_water_level))
+    // compared as the engine holds them (float): the profile divides by their differences
+    if (j > 0 && !(static_cast<float>(s.heights[j]) > static_cast<float>(s.heights[j - 1])))
+      f.fail_key("heights", "expected strictly increasing heights (distinct in single precision)");
+    if (!(s.heights[j] > 0 && static_cast<float>(s.heights[j]) > 0 && s.heights[j] < s.still_water_level))
       f.fail_key("heights", "expected heights inside (0, still_water_level)");
   }
   s.n_rows = f.integer("n_rows", 2, 100000000);
@@ -202,9 +216,14 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
     s.t.push_back(row[0]);
     std::size_t c = 1;
     for (int i = 0; i < s.n_sections; ++i) {
-      if (!(row[c] > 0)) f.fail(line, "zs_" + std::to_string(i) + " must be > 0 (above the bed)");
+      if (!(row[c] > 0 && static_cast<float>(row[c]) > 0 && fits_float(row[c])))
+        f.fail(line, "zs_" + std::to_string(i) + " must be > 0 (above the bed) and within float range");
       s.zs.push_back(static_cast<float>(row[c++]));
-      for (int j = 0; j < s.n_heights; ++j) s.u.push_back(static_cast<float>(row[c++]));
+      for (int j = 0; j < s.n_heights; ++j) {
+        if (!fits_float(row[c]))
+          f.fail(line, "u_" + std::to_string(i) + "_" + std::to_string(j) + " is outside the range of float");
+        s.u.push_back(static_cast<float>(row[c++]));
+      }
     }
   }
   if (std::fabs(s.t.back() - s.t_end) > 1e-6 * std::max(1.0, std::fabs(s.t_end)))
@@ -216,32 +235,21 @@ InletSeries read_inlet_series(const std::string& path) {
   return parse_inlet_series(read_text(path, "inlet series"), path);
 }
 
-InletFrame InletSeries::frame_at(double time) const {
-  InletFrame fr;
-  fr.n_sections = n_sections;
-  fr.n_heights = n_heights;
-  for (int i = 0; i < n_sections; ++i) fr.x_sections[i] = static_cast<float>(x_sections[i]);
-  for (int j = 0; j < n_heights; ++j) fr.heights[j] = static_cast<float>(heights[j]);
-  std::size_t r0 = 0, r1 = 0;
-  double w = 0;
-  if (time <= t.front()) {
-    r0 = r1 = 0;
-  } else if (time >= t.back()) {
-    r0 = r1 = t.size() - 1;
-  } else {
-    r1 = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());
-    r0 = r1 - 1;
-    w = (time - t[r0]) / (t[r1] - t[r0]);
-  }
-  const std::size_t ns = n_sections, nh = n_heights;
-  for (std::size_t i = 0; i < ns; ++i) {
-    fr.zs[i] = static_cast<float>((1 - w) * zs[r0 * ns + i] + w * zs[r1 * ns + i]);
-    for (std::size_t j = 0; j < nh; ++j)
-      fr.u[i * nh + j] = static_cast<float>((1 - w) * u[(r0 * ns + i) * nh + j] +
-                                            w * u[(r1 * ns + i) * nh + j]);
-  }
-  return fr;
+InletSeriesView InletSeries::view() const {
+  InletSeriesView v;
+  v.n_sections = n_sections;
+  v.n_heights = n_heights;
+  v.n_rows = static_cast<int>(t.size());
+  v.x_sections = x_sections.data();
+  v.heights = heights.data();
+  v.t = t.data();
+  v.zs = zs.data();
+  v.u = u.data();
+  return v;
 }
+
+// The interpolation itself is physics/inlet_profile.h (inlet_frame_at), shared with the GPU.
+InletFrame InletSeries::frame_at(double time) const { return inlet_frame_at(view(), time); }
 
 double InletSeries::max_surface() const {
   double m = 0;
@@ -272,10 +280,20 @@ CurrentProfile parse_current_profile(const std::string& text, const std::string&
     const auto& row = f.rows[r];
     const int line = f.row_line[r];
     if (row.size() != 2) f.fail(line, "expected 2 values (z u), found " + std::to_string(row.size()));
-    if (r > 0 && !(row[0] > c.z.back())) f.fail(line, "z is not increasing");
+    if (!fits_float(row[0]) || !fits_float(row[1]))
+      f.fail(line, "value outside the range of float");
+    // compared as the engine holds them (float): the interpolation divides by the differences
+    if (r > 0 && !(static_cast<float>(row[0]) > c.z.back()))
+      f.fail(line, "z is not increasing (distinct in single precision)");
     c.z.push_back(static_cast<float>(row[0]));
     c.u.push_back(static_cast<float>(row[1]));
   }
+  // formats.md section 5: the rows run from the bed (z = 0) to the still surface (z = d)
+  const double span_tol = 1e-6 * c.still_water_level;
+  if (std::fabs(f.rows.front()[0]) > span_tol || std::fabs(f.rows.back()[0] - c.still_water_level) > span_tol)
+    f.fail(f.row_line.front(), "the rows must span the water column from z = 0 (bed) to z = still_water_level = " +
+                                   std::to_string(c.still_water_level) + ", found z from " +
+                                   std::to_string(f.rows.front()[0]) + " to " + std::to_string(f.rows.back()[0]));
   return c;
 }
 

@@ -24,7 +24,10 @@ struct InletSeries {
   std::vector<float> u;            // [(row * n_sections + s) * n_heights + j]
 
   // The series at time `time`: linear in time between rows, the first/last row held outside.
+  // (physics/inlet_profile.h inlet_frame_at: the same function the CUDA backend runs).
   InletFrame frame_at(double time) const;
+  // The arrays as a plain view (pointers into this object).
+  InletSeriesView view() const;
   // Highest surface of the series (all rows and sections).
   double max_surface() const;
 };

@@ -11,16 +11,22 @@ const char* log_csv_header() {
          "mass_out_inlet,mass_in_outlet,mass_out_outlet,mass_fluid";
 }
 
-RunLog::RunLog(const std::string& out_dir)
-    : log_(out_dir + "/run.log", std::ios::trunc), csv_(out_dir + "/log.csv", std::ios::trunc) {
-  if (!log_ || !csv_) throw std::runtime_error("cannot create run.log/log.csv in '" + out_dir + "'");
-  csv_ << log_csv_header() << '\n';
-  csv_.flush();
+RunLog::RunLog(const std::string& out_dir) {
+  log_.open(out_dir + "/run.log", 0);
+  csv_.open(out_dir + "/log.csv", 0);
+  csv_.append(std::string(log_csv_header()) + '\n');
 }
 
-void RunLog::message(const std::string& line) {
-  log_ << line << '\n';
-  log_.flush();
+RunLog::RunLog(const std::string& out_dir, const LogSizes& keep) {
+  log_.open(out_dir + "/run.log", keep.run_log);
+  csv_.open(out_dir + "/log.csv", keep.log_csv);
+}
+
+void RunLog::message(const std::string& line) { log_.append(line + '\n'); }
+
+void RunLog::sync() {
+  log_.sync();
+  csv_.sync();
 }
 
 void RunLog::row(const LogRow& r) {
@@ -39,8 +45,7 @@ void RunLog::row(const LogRow& r) {
                 static_cast<unsigned long long>(r.n_removed),
                 static_cast<unsigned long long>(r.n_inactive), r.mass_in_inlet, r.mass_out_inlet,
                 r.mass_in_outlet, r.mass_out_outlet, r.mass_fluid);
-  log_ << buf << '\n';
-  log_.flush();
+  log_.append(std::string(buf) + '\n');
   std::snprintf(buf, sizeof buf,
                 "%.9g,%llu,%.9g,%llu,%llu,%llu,%llu,%.6f,%.6g,%.6g,%llu,%llu,%llu,%llu,%.9g,%.9g,"
                 "%.9g,%.9g,%.9g",
@@ -54,8 +59,7 @@ void RunLog::row(const LogRow& r) {
                 static_cast<unsigned long long>(r.n_removed),
                 static_cast<unsigned long long>(r.n_inactive), r.mass_in_inlet, r.mass_out_inlet,
                 r.mass_in_outlet, r.mass_out_outlet, r.mass_fluid);
-  csv_ << buf << '\n';
-  csv_.flush();
+  csv_.append(std::string(buf) + '\n');
 }
 
 }  // namespace wcf

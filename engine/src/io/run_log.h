@@ -2,8 +2,9 @@
 #pragma once
 
 #include <cstdint>
-#include <fstream>
 #include <string>
+
+#include "io/atomic_file.h"
 
 namespace wcf {
 
@@ -27,15 +28,26 @@ struct LogRow {
 // log.csv column header (the order of LogRow).
 const char* log_csv_header();
 
+// Where a restart resumes the logs: their sizes at the checkpoint.
+struct LogSizes {
+  std::uint64_t run_log = 0, log_csv = 0;
+};
+
 class RunLog {
  public:
-  // Opens (truncates) DIR/run.log and DIR/log.csv. Throws std::runtime_error.
+  // Opens (truncates) DIR/run.log and DIR/log.csv and writes the csv header. Throws OutputError.
   explicit RunLog(const std::string& out_dir);
-  void message(const std::string& line);  // free text line in run.log
-  void row(const LogRow& r);              // one line in each file, flushed
+  // Restart: keeps the first `keep` bytes of each file (what the checkpoint counted; rows
+  // written after it are dropped, so none is duplicated) and appends after them. Throws
+  // OutputError, or InputError when a file is shorter than `keep`.
+  RunLog(const std::string& out_dir, const LogSizes& keep);
+  void message(const std::string& line);  // free text line in run.log (one write)
+  void row(const LogRow& r);              // one line in each file (one write each)
+  void sync();                            // make both durable (before a checkpoint)
+  LogSizes sizes() const { return {log_.size(), csv_.size()}; }
 
  private:
-  std::ofstream log_, csv_;
+  AppendFile log_, csv_;
 };
 
 }  // namespace wcf

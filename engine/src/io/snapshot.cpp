@@ -1,6 +1,7 @@
 #include "io/snapshot.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "core/run_config.h"
+#include "io/atomic_file.h"
 
 namespace wcf {
 namespace {
@@ -88,7 +90,8 @@ bool Snapshot::has(const std::string& name) const {
 }
 
 void write_snapshot(const std::string& path, const ParticleSet& ps, const std::vector<float>* p,
-                    const std::vector<std::string>& fields, double time, std::uint64_t step) {
+                    const std::vector<std::string>& fields, double time, std::uint64_t step,
+                    bool durable) {
   std::vector<std::string> names = {"id", "type"};
   for (const auto& f : fields) {
     if (f == "id" || f == "type") continue;
@@ -133,34 +136,36 @@ void write_snapshot(const std::string& path, const ParticleSet& ps, const std::v
     put<std::uint64_t>(head, e + 24, offsets[i]);
   }
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write snapshot '" + tmp + "'");
-    out.write(reinterpret_cast<const char*>(head.data()), static_cast<std::streamsize>(head.size()));
-    const char zeros[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const std::size_t bytes = n * dtype_size(field_dtypes().at(names[i]));
-      out.write(static_cast<const char*>(field_data(ps, p, names[i])),
-                static_cast<std::streamsize>(bytes));
-      out.write(zeros, static_cast<std::streamsize>(pad8(bytes) - bytes));
-    }
-    out.flush();
-    if (!out) throw std::runtime_error("error writing snapshot '" + tmp + "'");
+  AtomicFile out(path, durable);
+  out.write(head.data(), head.size());
+  const char zeros[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::size_t bytes = n * dtype_size(field_dtypes().at(names[i]));
+    out.write(field_data(ps, p, names[i]), bytes);
+    out.write(zeros, pad8(bytes) - bytes);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  if (out.bytes_written() != file_bytes)
+    throw std::runtime_error("write_snapshot: wrote " + std::to_string(out.bytes_written()) +
+                             " bytes, expected " + std::to_string(file_bytes));
+  out.commit();
 }
 
 Snapshot read_snapshot(const std::string& path) {
+  // Header and field table are read and checked first; the arrays are allocated only once
+  // the sizes they imply are known to fit the file (a corrupt n cannot exhaust memory).
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open particle file");
-  std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.seekg(0, std::ios::end);
+  const std::uint64_t actual = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(0, std::ios::beg);
   auto fail = [&](const std::string& what) -> void { throw InputError(path + ": " + what); };
-  if (buf.size() < kHeaderBytes)
-    fail("file too short for a WCFSNAP header (" + std::to_string(buf.size()) + " bytes)");
-  if (std::memcmp(buf.data(), kMagic, 8) != 0) fail("bad magic (expected \"WCFSNAP\\0\")");
+  if (actual < kHeaderBytes)
+    fail("file too short for a WCFSNAP header (" + std::to_string(actual) + " bytes, expected at least " +
+         std::to_string(kHeaderBytes) + "; truncated?)");
+  std::vector<unsigned char> buf(kHeaderBytes);
+  in.read(reinterpret_cast<char*>(buf.data()), kHeaderBytes);
+  if (!in) fail("cannot read the header");
+  if (std::memcmp(buf.data(), kMagic, 8) != 0) fail("bad magic (expected \"WCFSNAP\\0\"; not a WCFSNAP file)");
   const auto version = get<std::uint32_t>(buf, 8);
   if (version != kVersion) fail("unsupported version " + std::to_string(version) + " (expected 1)");
   const auto ndim = get<std::uint32_t>(buf, 12);
@@ -168,21 +173,38 @@ Snapshot read_snapshot(const std::string& path) {
   const auto n = get<std::uint64_t>(buf, 16);
   const std::uint64_t counts[4] = {get<std::uint64_t>(buf, 24), get<std::uint64_t>(buf, 32),
                                    get<std::uint64_t>(buf, 40), get<std::uint64_t>(buf, 48)};
+  const double time = get<double>(buf, 56);
   const auto file_bytes = get<std::uint64_t>(buf, 72);
-  if (file_bytes != buf.size())
-    fail("file_bytes = " + std::to_string(file_bytes) + " but the file has " +
-         std::to_string(buf.size()) + " bytes (truncated or corrupt)");
+  if (file_bytes != actual)
+    fail("file_bytes = " + std::to_string(file_bytes) + " but the file has " + std::to_string(actual) +
+         " bytes (" + (actual < file_bytes ? "truncated" : "trailing data or corrupt header") + ")");
+  if (get<std::uint32_t>(buf, 84) != 0)
+    fail("reserved header word is " + std::to_string(get<std::uint32_t>(buf, 84)) + ", expected 0");
+  if (!std::isfinite(time)) fail("time is not finite");
+  for (int t = 0; t < 4; ++t)
+    if (counts[t] > actual) fail("count of type " + std::to_string(t) + " (" + std::to_string(counts[t]) +
+                                 ") exceeds the file size");
   if (counts[0] + counts[1] + counts[2] + counts[3] != n)
-    fail("n = " + std::to_string(n) + " differs from the sum of the per-type counts");
+    fail("n = " + std::to_string(n) + " differs from the sum of the per-type counts (" +
+         std::to_string(counts[0]) + " + " + std::to_string(counts[1]) + " + " +
+         std::to_string(counts[2]) + " + " + std::to_string(counts[3]) + ")");
+  if (n > actual) fail("n = " + std::to_string(n) + " particles cannot fit in " + std::to_string(actual) + " bytes");
   const auto nfields = get<std::uint32_t>(buf, 80);
-  if (kHeaderBytes + std::uint64_t(kEntryBytes) * nfields > buf.size())
+  if (n > 0 && nfields == 0) fail("n = " + std::to_string(n) + " particles but no field");
+  const std::uint64_t table_end = kHeaderBytes + std::uint64_t(kEntryBytes) * nfields;
+  if (table_end > actual)
     fail("field table (" + std::to_string(nfields) + " entries) runs past the end of the file");
+  buf.resize(table_end);
+  in.read(reinterpret_cast<char*>(buf.data() + kHeaderBytes),
+          static_cast<std::streamsize>(table_end - kHeaderBytes));
+  if (!in) fail("cannot read the field table");
 
-  Snapshot s;
-  s.time = get<double>(buf, 56);
-  s.step = get<std::uint64_t>(buf, 64);
-  s.particles.resize(n);
-  std::vector<float> p(n, 0.f);
+  struct Entry {
+    std::string name;
+    std::uint64_t off, bytes;
+  };
+  std::vector<Entry> entries;
+  std::vector<std::string> names;
   for (std::uint32_t i = 0; i < nfields; ++i) {
     const std::size_t e = kHeaderBytes + kEntryBytes * i;
     char name_buf[17] = {0};
@@ -191,20 +213,35 @@ Snapshot read_snapshot(const std::string& path) {
     const std::string where = "field table entry " + std::to_string(i) + " ('" + name + "'): ";
     const auto it = field_dtypes().find(name);
     if (it == field_dtypes().end()) fail(where + "unknown field name");
-    if (s.has(name)) fail(where + "duplicate field");
+    if (std::find(names.begin(), names.end(), name) != names.end()) fail(where + "duplicate field");
     const auto dtype = get<std::uint32_t>(buf, e + 16);
     if (dtype != it->second)
       fail(where + "dtype " + std::to_string(dtype) + ", expected " + std::to_string(it->second));
     const auto comps = get<std::uint32_t>(buf, e + 20);
     if (comps != 1) fail(where + "components = " + std::to_string(comps) + ", expected 1");
     const auto off = get<std::uint64_t>(buf, e + 24);
-    const std::uint64_t bytes = n * dtype_size(dtype);
+    const std::uint64_t bytes = n * dtype_size(dtype);  // n <= file size: no overflow
     if (off % 8 != 0) fail(where + "offset " + std::to_string(off) + " is not a multiple of 8");
-    if (off < kHeaderBytes + kEntryBytes * nfields || off + bytes > buf.size())
+    if (off < table_end || off > actual || bytes > actual - off)
       fail(where + "array [" + std::to_string(off) + ", " + std::to_string(off + bytes) +
-           ") lies outside the data area");
-    std::memcpy(field_dest(s.particles, p, name), buf.data() + off, bytes);
-    s.fields.push_back(name);
+           ") lies outside the data area [" + std::to_string(table_end) + ", " + std::to_string(actual) + ")");
+    for (const Entry& o : entries)
+      if (off < o.off + o.bytes && o.off < off + bytes)
+        fail(where + "array overlaps that of field '" + o.name + "'");
+    entries.push_back({name, off, bytes});
+    names.push_back(name);
+  }
+
+  Snapshot s;
+  s.time = time;
+  s.step = get<std::uint64_t>(buf, 64);
+  s.particles.resize(n);
+  std::vector<float> p(n, 0.f);
+  for (const Entry& e : entries) {
+    in.seekg(static_cast<std::streamoff>(e.off));
+    in.read(static_cast<char*>(field_dest(s.particles, p, e.name)), static_cast<std::streamsize>(e.bytes));
+    if (!in) fail("cannot read the array of field '" + e.name + "'");
+    s.fields.push_back(e.name);
   }
   if (s.has("p")) s.p = std::move(p);
   if (s.has("type")) {

@@ -20,12 +20,17 @@ struct Snapshot {
 
 // Write id, type and then `fields` (names of formats.md section 1; id/type are always
 // written, once). `p` must be given (size n) when "p" is requested. The file is written to
-// PATH.tmp and renamed to PATH, so a file present is complete. Throws std::runtime_error.
+// PATH.tmp, synced and renamed to PATH (io/atomic_file.h), so a file present is complete.
+// Throws OutputError when the file cannot be written (naming it), std::runtime_error on a
+// bad request.
+// durable = false: no fsync (AtomicFile).
 void write_snapshot(const std::string& path, const ParticleSet& ps, const std::vector<float>* p,
-                    const std::vector<std::string>& fields, double time, std::uint64_t step);
+                    const std::vector<std::string>& fields, double time, std::uint64_t step,
+                    bool durable = true);
 
-// Read and validate (magic, version, ndim, file size, field table, dtypes, type counts).
-// Throws InputError naming the file and what is wrong.
+// Read and validate (magic, version, ndim, file size, reserved word, finite time, counts,
+// field table: names, dtypes, alignment, bounds, overlaps; type counts) before the arrays are
+// allocated. Throws InputError naming the file and what is wrong.
 Snapshot read_snapshot(const std::string& path);
 
 }  // namespace wcf

@@ -8,9 +8,9 @@
 //   3 heights: the exact parabola through the three points (extrapolated outside [z1, z3]),
 //   >= 4     : piecewise linear, held constant below the first and above the last height.
 // A buffer particle takes the section nearest to its x. Time interpolation between the file
-// rows is done once per evaluation on the host (InletSeries::frame_at, io/inlet_series.h);
-// the per-particle functions here read the resulting InletFrame (a plain struct that can be
-// passed by value to a device kernel).
+// rows is done once per evaluation (inlet_frame_at below: InletSeries::frame_at on the host,
+// a one-block kernel in the CUDA backend); the per-particle functions here read the resulting
+// InletFrame (a plain struct that can be passed by value or by pointer to a device kernel).
 //
 // Outlet (docs/formats.md section 5): the current U_c(z), linear in z between table points,
 // held constant below the first and above the last point (U(d) above the still surface).
@@ -86,6 +86,90 @@ WCF_HD inline int nearest_section(const InletFrame& f, float x_rel) {
 WCF_HD inline float inlet_velocity(const InletFrame& f, int s, float z) {
   const float zq = z < f.zs[s] ? z : f.zs[s];
   return section_profile(f.n_heights, f.heights, f.u + s * f.n_heights, zq);
+}
+
+// ---- time interpolation of the inlet series (InletSeries::frame_at on the host and the CUDA
+// backend's per-evaluation frame kernel both use these, so the rule is written once).
+
+// The series as plain arrays (host vectors or device memory): n_rows times t[r] (strictly
+// increasing), zs[r * n_sections + s], u[(r * n_sections + s) * n_heights + j].
+struct InletSeriesView {
+  int n_sections = 0, n_heights = 0, n_rows = 0;
+  const double* x_sections = nullptr;  // relative to the inlet interface
+  const double* heights = nullptr;     // engine frame
+  const double* t = nullptr;
+  const float* zs = nullptr;
+  const float* u = nullptr;
+};
+
+// Rows bracketing `time` and the weight of the later one: linear between rows, the first/last
+// row held outside [t_0, t_{n-1}].
+struct InletRowWeight {
+  int r0 = 0, r1 = 0;
+  double w = 0;
+};
+
+WCF_HD inline InletRowWeight inlet_row_weight(const double* t, int n_rows, double time) {
+  InletRowWeight rw;
+  if (time <= t[0]) return rw;
+  if (time >= t[n_rows - 1]) {
+    rw.r0 = rw.r1 = n_rows - 1;
+    return rw;
+  }
+  int lo = 0, hi = n_rows;  // first row with t > time (std::upper_bound)
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (t[mid] <= time) lo = mid + 1; else hi = mid;
+  }
+  rw.r1 = lo;
+  rw.r0 = lo - 1;
+#if defined(__CUDA_ARCH__)
+  rw.w = __ddiv_rn(__dsub_rn(time, t[rw.r0]), __dsub_rn(t[rw.r1], t[rw.r0]));
+#else
+  rw.w = (time - t[rw.r0]) / (t[rw.r1] - t[rw.r0]);
+#endif
+  return rw;
+}
+
+// (1 - w) a + w b in double, rounded to float; no FMA contraction on the device, so host and
+// device give the same bits.
+WCF_HD inline float inlet_lerp(float a, float b, double w) {
+#if defined(__CUDA_ARCH__)
+  return static_cast<float>(__dadd_rn(__dmul_rn(__dsub_rn(1.0, w), a), __dmul_rn(w, b)));
+#else
+  return static_cast<float>((1 - w) * a + w * b);
+#endif
+}
+
+// The time-independent part of a frame: counts, section positions, heights.
+WCF_HD inline void inlet_frame_header(const InletSeriesView& s, InletFrame& fr) {
+  fr.n_sections = s.n_sections;
+  fr.n_heights = s.n_heights;
+  for (int i = 0; i < s.n_sections; ++i) fr.x_sections[i] = static_cast<float>(s.x_sections[i]);
+  for (int j = 0; j < s.n_heights; ++j) fr.heights[j] = static_cast<float>(s.heights[j]);
+}
+
+// Value k of a frame, k in [0, n_sections (1 + n_heights)): k < n_sections the surface zs[k],
+// else the velocity u[k - n_sections] (one device thread per value).
+WCF_HD inline void inlet_frame_value(const InletSeriesView& s, const InletRowWeight& rw, int k,
+                                     InletFrame& fr) {
+  const long long ns = s.n_sections, nh = s.n_heights, r0 = rw.r0, r1 = rw.r1;
+  if (k < ns) {
+    fr.zs[k] = inlet_lerp(s.zs[r0 * ns + k], s.zs[r1 * ns + k], rw.w);
+    return;
+  }
+  const int q = k - s.n_sections;  // = section * nh + j
+  fr.u[q] = inlet_lerp(s.u[r0 * ns * nh + q], s.u[r1 * ns * nh + q], rw.w);
+}
+
+// The whole frame at `time` (serial).
+WCF_HD inline InletFrame inlet_frame_at(const InletSeriesView& s, double time) {
+  InletFrame fr;
+  inlet_frame_header(s, fr);
+  const InletRowWeight rw = inlet_row_weight(s.t, s.n_rows, time);
+  const int nv = s.n_sections * (1 + s.n_heights);
+  for (int k = 0; k < nv; ++k) inlet_frame_value(s, rw, k, fr);
+  return fr;
 }
 
 // A table z -> u (the current profile), strictly increasing z. n = 0: zero everywhere.

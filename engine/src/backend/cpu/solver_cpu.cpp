@@ -11,6 +11,7 @@
 #include "physics/guards.h"
 #include "physics/interaction.h"
 #include "physics/open_boundary.h"
+#include "physics/open_boundary_setup.h"
 #include "physics/physics_params.h"
 #include "physics/symplectic.h"
 #include "physics/timestep.h"
@@ -176,6 +177,68 @@ class SolverCpu final : public Solver {
   }
   std::string name() const override { return "cpu"; }
 
+  // Checkpoint / restart (core/solver.h SolverState): the arrays in memory order, so the
+  // continuation is bit-identical with the same thread count.
+  bool supports_restart() const override { return true; }
+
+  void save(SolverState& s) override {
+    s.active = ps_;
+    s.inactive = inactive_;
+    s.t = t_;
+    s.step = step_;
+    s.created = created_;
+    s.removed = removed_;
+    s.next_id = next_id_;
+    s.counters = open_boundary_counters();
+    s.last_dt = absorb_dt_;
+    for (int k = 0; k < 2; ++k) {
+      s.absorb_h0[k] = h0_[k];
+      s.absorb_target0[k] = target0_[k];
+    }
+  }
+
+  void restore(const SolverState& s) override {
+    auto fail = [](const std::string& what) { throw InputError("restart state: " + what); };
+    if (!(std::isfinite(s.t) && s.t >= 0)) fail("time " + std::to_string(s.t) + " is not finite and >= 0");
+    if (s.active.size() == 0) fail("no particles");
+    if (s.active.size() >= 0xffffffffull) fail("too many particles for 32-bit indices");
+    if (!obc_on() && s.inactive.size() != 0)
+      fail(std::to_string(s.inactive.size()) +
+           " inactive buffer particles, but this case has open_boundaries = off");
+    std::uint64_t max_id = 0;
+    for (std::size_t i = 0; i < s.active.size(); ++i) {
+      if (s.active.type[i] >= kNumTypes)
+        fail("particle " + std::to_string(i) + " has type " + std::to_string(s.active.type[i]));
+      max_id = std::max<std::uint64_t>(max_id, s.active.id[i]);
+    }
+    for (std::size_t i = 0; i < s.inactive.size(); ++i) {
+      if (!is_buffer(s.inactive.type[i]))
+        fail("inactive particle " + std::to_string(i) + " has type " +
+             std::to_string(s.inactive.type[i]) + " (expected 2 or 3)");
+      max_id = std::max<std::uint64_t>(max_id, s.inactive.id[i]);
+    }
+    if (obc_on() && s.next_id <= max_id)
+      fail("next id " + std::to_string(s.next_id) + " is not above the largest id " +
+           std::to_string(max_id));
+    ps_ = s.active;
+    ps_.reserve(ps_.size() + ps_.size() / 8 + 1024);
+    inactive_ = s.inactive;
+    t_ = s.t;
+    step_ = s.step;
+    created_ = s.created;
+    removed_ = s.removed;
+    next_id_ = s.next_id;
+    counters_ = s.counters;
+    counters_.n_inactive = 0;  // (open_boundary_counters() reports inactive_.size())
+    absorb_dt_ = s.last_dt;
+    for (int k = 0; k < 2; ++k) {
+      h0_[k] = s.absorb_h0[k];
+      target0_[k] = s.absorb_target0[k];
+    }
+    resize_work(ps_.size());
+    if (obc_on()) index_buffers();
+  }
+
  private:
   // Open boundaries on (a constant false in a build without them: core/features.h).
   bool obc_on() const { return kHaveOpenBoundaries && obc_; }
@@ -217,39 +280,16 @@ class SolverCpu final : public Solver {
   // (physics/open_boundary.h; docs/engine.md "Open boundaries and damping")
 
   ObcState obc_state(double t) const {
-    ObcState s;
-    s.zone[0] = zones_[0];
-    s.zone[1] = zones_[1];
-    if (obc_in_.has_inlet) {
-      s.inlet = obc_in_.inlet.frame_at(t);
-    } else {  // still water imposed
-      s.inlet.n_sections = 1;
-      s.inlet.n_heights = 1;
-      s.inlet.x_sections[0] = 0.f;
-      s.inlet.zs[0] = static_cast<float>(cfg_.still_water_level);
-      s.inlet.u[0] = 0.f;
-    }
-    s.outlet_level = static_cast<float>(cfg_.outlet_level);
-    s.current = obc_in_.has_current ? obc_in_.current.table() : ProfileTable{};
-    s.det_min = static_cast<float>(cfg_.obc_det_min);
-    s.rho_min = static_cast<float>(cfg_.rho_min);
-    s.rho_max = static_cast<float>(cfg_.rho_max);
-    s.absorb_du[0] = static_cast<float>(counters_.du[0]);
-    s.absorb_du[1] = static_cast<float>(counters_.du[1]);
-    return s;
+    return obc_state_host(cfg_, zones_, obc_in_, t, counters_.du);
   }
 
   // ------------------------------------------------ absorbing open boundaries
   // (physics/absorbing_boundary.h; docs/engine.md "Absorbing open boundaries")
 
-  // Inlet target level eta_theory - d: the series' innermost section (largest x_sections).
+  // Inlet target level eta_theory - d (innermost section of the series).
   double inlet_target_eta(double t) const {
     if (!obc_in_.has_inlet) return 0.0;
-    const InletFrame f = obc_in_.inlet.frame_at(t);
-    int inner = 0;
-    for (int s = 1; s < f.n_sections; ++s)
-      if (f.x_sections[s] > f.x_sections[inner]) inner = s;
-    return static_cast<double>(f.zs[inner]) - cfg_.still_water_level;
+    return inlet_target_level(obc_in_.inlet.frame_at(t), cfg_.still_water_level);
   }
 
   // Column heights of both strips: a reduction of strip_weight over fluid particles.
@@ -306,74 +346,16 @@ class SolverCpu final : public Solver {
     return hydrostatic_density(ph_.eos, ph_.rho0, ph_.gravity, zs, static_cast<float>(z));
   }
 
-  // At start: zone geometry, checks, the full lattice column of each buffer up to its highest
-  // surface + 2 dp (missing sites created), buffer particles above the surface made inactive.
+  // At start (physics/open_boundary_setup.h, shared with the CUDA backend): zone geometry and
+  // checks, the full lattice column of each buffer up to its highest surface + 2 dp (missing
+  // sites created), buffer particles above the surface made inactive.
   void setup_open_boundaries() {
-    const double dp = cfg_.dp;
-    const double w = cfg_.buffer_layers * dp;
-    if (w < 2.0 * cfg_.h * (1.0 - 1e-9))
-      throw InputError("run.conf: buffer_layers = " + std::to_string(cfg_.buffer_layers) +
-                       ": buffer width buffer_layers*dp = " + std::to_string(w) +
-                       " m is less than the kernel support 2h = " + std::to_string(2.0 * cfg_.h) +
-                       " m (the fluid next to a buffer needs full kernel support)");
-    zones_[0] = BufferZone{cfg_.inlet_x, 1.0, w};
-    zones_[1] = BufferZone{cfg_.outlet_x, -1.0, w};
-    std::uint32_t max_id = 0;
-    const double tol = 1e-6 * w;
-    for (std::size_t i = 0; i < ps_.size(); ++i) {
-      max_id = std::max(max_id, ps_.id[i]);
-      if (!is_buffer(ps_.type[i])) continue;
-      const BufferZone& b = zones_[zone_of_type(ps_.type[i])];
-      const double s = buffer_depth(b, ps_.x[i]);
-      if (s < -tol || s > w + tol) {
-        const double lo = std::min(b.x_iface, b.x_iface - b.normal * w);
-        throw InputError("particle id " + std::to_string(ps_.id[i]) + " (type " +
-                         std::to_string(ps_.type[i]) + ") at x = " + std::to_string(ps_.x[i]) +
-                         " lies outside its buffer [" + std::to_string(lo) + ", " +
-                         std::to_string(lo + w) + "] (run.conf inlet_x/outlet_x, buffer_layers)");
-      }
-    }
-    next_id_ = static_cast<std::uint64_t>(max_id) + 1;
-    const ObcState st = obc_state(0.0);
-    const int layers = cfg_.buffer_layers;
-    for (int k = 0; k < 2; ++k) {
-      double ztop = k == 1 ? cfg_.outlet_level : cfg_.still_water_level;
-      if (k == 0 && obc_in_.has_inlet) ztop = std::max(ztop, obc_in_.inlet.max_surface());
-      ztop += 2.0 * dp;
-      const int nrow = static_cast<int>(std::floor(ztop / dp - 0.5)) + 1;
-      if (nrow <= 0) continue;
-      std::vector<char> occupied(static_cast<std::size_t>(layers) * nrow, 0);
-      const std::uint8_t t = type_of_zone(k);
-      for (std::size_t i = 0; i < ps_.size(); ++i) {
-        if (ps_.type[i] != t) continue;
-        const double s = buffer_depth(zones_[k], ps_.x[i]) / dp - 0.5;
-        const double r = ps_.z[i] / dp - 0.5;
-        const long kk = std::lround(s), j = std::lround(r);
-        if (kk >= 0 && kk < layers && j >= 0 && j < nrow && std::fabs(s - kk) < 0.25 &&
-            std::fabs(r - j) < 0.25)
-          occupied[kk * nrow + j] = 1;
-      }
-      for (int kk = 0; kk < layers; ++kk)
-        for (int j = 0; j < nrow; ++j) {
-          if (occupied[kk * nrow + j]) continue;
-          const double x = zones_[k].x_iface - zones_[k].normal * (kk + 0.5) * dp;
-          const double z = (j + 0.5) * dp;
-          ps_.push_back(new_id(), t, x, z, zone_velocity(st, k, x, z), 0.f,
-                        hydrostatic(zone_surface(st, k, x), z));
-          ++created_;
-        }
-    }
-    // Buffer particles at or above the imposed surface at t = 0 are inactive.
-    std::size_t w_idx = 0;
-    for (std::size_t i = 0; i < ps_.size(); ++i) {
-      const std::uint8_t t = ps_.type[i];
-      if (is_buffer(t) && !(ps_.z[i] < zone_surface(st, zone_of_type(t), ps_.x[i]))) {
-        inactive_.append_from(ps_, i);
-        continue;
-      }
-      ps_.copy_within(i, w_idx++);
-    }
-    ps_.resize(w_idx);
+    ObcSetup su = setup_open_boundary_particles(cfg_, obc_in_, ph_.eos, ph_.rho0, ph_.gravity, ps_);
+    zones_[0] = su.zones[0];
+    zones_[1] = su.zones[1];
+    inactive_ = std::move(su.inactive);
+    created_ += su.created;
+    next_id_ = su.next_id;
     ps_.reserve(ps_.size() + ps_.size() / 8 + 1024);  // headroom: no reallocation per step
     index_buffers();
   }

@@ -2,7 +2,8 @@
 //   wcf-bench-gpu --case DIR [--steps N] [--warmup N] [--profile N]
 //   wcf-bench-gpu --tank LENGTH DEPTH DP [--c0 C0] [--steps N] [--warmup N] [--profile N]
 //   --gather 1|3: threads per particle in the gather (default: by size, CudaOptions::gather)
-// --case reads a case directory written by gencase (run.conf + particles.bin); --tank builds
+// --case reads a case directory written by gencase (run.conf + particles.bin, and the inlet
+// series / current profile of an open-boundary case, e.g. the paper's test 3); --tank builds
 // a still-water tank in process (mDBC, Morris, Fourtakas, h = 1.5 sqrt(2) dp, 5 boundary
 // layers, CFL 0.2; c0 = 20 sqrt(g d) unless given). Prints the figures of docs/performance.md
 // and one line "RESULT key=value ..." for scripts.
@@ -15,6 +16,7 @@
 #include "app/simulation.h"
 #include "backend/cuda/solver_cuda.h"
 #include "core/run_config.h"
+#include "io/inlet_series.h"
 #include "physics/eos.h"
 
 using namespace wcf;
@@ -145,10 +147,12 @@ int main(int argc, char** argv) {
   try {
     RunConfig cfg;
     ParticleSet ps;
+    OpenBoundaryInputs obc;
     std::string label;
     if (!case_dir.empty()) {
       cfg = read_run_config(case_dir + "/run.conf");
       ps = load_particles(cfg, case_dir + "/" + cfg.particles_file);
+      obc = read_open_boundary_inputs(cfg, case_dir);
       label = "case " + case_dir;
     } else {
       make_tank(L, d, dp, c0, cfg, ps);
@@ -157,9 +161,19 @@ int main(int argc, char** argv) {
       label = b;
     }
     const auto cnt = ps.count_by_type();
-    const cuda::BenchResult r = cuda::benchmark(cfg, std::move(ps), warmup, steps, profile, gather);
-    std::printf("device: %s\n%s: %zu particles (fluid %zu, boundary %zu), h = %g m, c0 = %g m/s\n",
-                r.device.c_str(), label.c_str(), r.particles, cnt[0], cnt[1], cfg.h, cfg.c0);
+    const cuda::BenchResult r =
+        cuda::benchmark(cfg, std::move(ps), warmup, steps, profile, gather, obc);
+    std::printf("device: %s\n%s: %zu particles (fluid %zu, boundary %zu, inlet %zu, outlet %zu), "
+                "h = %g m, c0 = %g m/s\n",
+                r.device.c_str(), label.c_str(), r.particles, cnt[0], cnt[1], cnt[2], cnt[3],
+                cfg.h, cfg.c0);
+    if (cfg.open_boundaries || cfg.damping)
+      std::printf("open boundaries %s (absorption inlet %s, outlet %s), damping %s: %zu device "
+                  "slots; at the end %zu active, %zu inactive, %llu created, %llu removed\n",
+                  cfg.open_boundaries ? "on" : "off", cfg.inlet_absorption ? "on" : "off",
+                  cfg.outlet_absorption ? "on" : "off", cfg.damping ? "on" : "off", r.capacity,
+                  r.n_active, r.n_inactive, static_cast<unsigned long long>(r.created),
+                  static_cast<unsigned long long>(r.removed));
     std::printf("steps %lld (after %lld warm-up), wall %.4f s, %.1f steps/s, %.2f us/step, "
                 "simulated %.4g s\n",
                 r.steps, warmup, r.wall_s, r.steps_per_s, 1e6 / r.steps_per_s, r.sim_time);

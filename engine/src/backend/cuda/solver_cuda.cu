@@ -16,6 +16,20 @@
 // graph launches up to the next output time and read the records back once (look-ahead).
 // Positions are double on the device as on the host (pair offsets subtracted in double and
 // rounded to float, exactly as the CPU backend does).
+//
+// Open boundaries and damping (docs/performance.md "Open boundaries on the GPU"): the arrays
+// are sized to a capacity (initial particles incl. the inactive reservoir + headroom). After
+// each sort the slots hold [0, n_act) the active particles in cell order, [n_act, n_live) the
+// inactive buffer reservoir (sort key ncells: after every cell, in no neighbour sum) and dead
+// slots (key ncells + 1); n_act and n_live live in the Control block, and every kernel
+// launches over the capacity and reads them. A step with open boundaries adds, in the graph:
+//   obc state at t (inlet frame interpolated on the device) -> life cycle: classify every slot
+//   (obc_classify_active / _inactive, type changes in place, keys), mark refill sites taken by
+//   buffer particles that stay, create the accepted new buffer particles (one thread, in slot
+//   order: deterministic, ids from a device counter) -> sort/permute as above ->
+//   [absorbing strips' reduction + Flather update] -> buffer_impose -> forces ... ->
+//   obc state at t + dt/2 -> predictor -> cell list 2 -> buffer_impose -> forces ->
+//   corrector + damping + guards + reservoir advance.
 #include "backend/cuda/solver_cuda.h"
 
 #include <cuda_runtime.h>
@@ -30,9 +44,15 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/features.h"
 #include "neighbour/cell_list.h"
+#include "physics/absorbing_boundary.h"
+#include "physics/damping.h"
 #include "physics/guards.h"
+#include "physics/inlet_profile.h"
 #include "physics/interaction.h"
+#include "physics/open_boundary.h"
+#include "physics/open_boundary_setup.h"
 #include "physics/physics_params.h"
 #include "physics/symplectic.h"
 #include "physics/timestep.h"
@@ -66,9 +86,10 @@ struct DeviceArray {
     allocate(v.size());
     if (n) check(cudaMemcpy(ptr, v.data(), n * sizeof(T), cudaMemcpyHostToDevice), "upload");
   }
-  void download(std::vector<T>& v) const {
-    v.resize(n);
-    if (n) check(cudaMemcpy(v.data(), ptr, n * sizeof(T), cudaMemcpyDeviceToHost), "download");
+  void download(std::vector<T>& v) const { download(v, n); }
+  void download(std::vector<T>& v, std::size_t count) const {  // the first `count` entries
+    v.resize(count);
+    if (count) check(cudaMemcpy(v.data(), ptr, count * sizeof(T), cudaMemcpyDeviceToHost), "download");
   }
   void copy_from(const DeviceArray& o) {
     if (n) check(cudaMemcpy(ptr, o.ptr, n * sizeof(T), cudaMemcpyDeviceToDevice), "copy");
@@ -101,8 +122,33 @@ struct Control {
   double dt, dt_cfl;
   unsigned long long pairs_first;
   unsigned int bad;  // lowest particle index failing the guards (0xffffffff: none)
-  int fault;         // 0 none, 1 guard fault (kind recomputed on the host), 4 dt collapse
+  int fault;         // 0 none, 1 guard fault (kind recomputed on the host), 4 dt collapse,
+                     // >= kFaultObc: open-boundary capacity (host throws, see obc_fault_text)
   Accum acc;
+  // Slots after the last sort: [0, n_act) active, [n_act, n_live) inactive reservoir.
+  unsigned int n_act, n_live;
+  // Open boundaries (cumulative since t = 0; masses are counts x mass_fluid, exact).
+  unsigned int n_cand;  // refill candidates of the life cycle in progress
+  unsigned int pad2;
+  unsigned long long created, removed, next_id;
+  unsigned long long cnt_in[2], cnt_out[2];  // particles that became fluid / stopped being fluid
+  // Absorbing open boundaries (CPU: OpenBoundaryCounters; update_absorption).
+  double eta_raw[2], eta_filtered[2], du[2];
+  double absorb_dt;   // the step just taken (0 before the first)
+};
+
+// Faults of the life cycle (the run cannot go on; the host throws).
+constexpr int kFaultObc = 16;
+constexpr int kFaultCapacity = kFaultObc + 0;    // more particles than the capacity
+constexpr int kFaultCandidates = kFaultObc + 1;  // more refill candidates than kMaxCandidates
+constexpr int kFaultIds = kFaultObc + 2;         // 32-bit ids exhausted
+constexpr unsigned int kMaxCandidates = 1u << 14;
+
+// A buffer particle that crossed into the fluid (kObcToFluid) and its refill site.
+struct RefillCandidate {
+  std::uint32_t slot;
+  int zone;
+  double xn, zn;  // x - n W, z
 };
 
 struct StepRecord {
@@ -145,23 +191,42 @@ __device__ inline unsigned int nonneg_bits(float v) {
 }
 
 // ---------------------------------------------------------------- kernels
-__global__ void keys_kernel(std::uint32_t n, const double* x, const double* z, CellGridView G,
-                            std::uint32_t* keys, const Control* ctl) {
+// Sort key of slot a: its cell when active, ncells for the inactive reservoir, ncells + 1 for
+// a dead slot (the order after the sort: active by cell, reservoir, dead).
+__device__ inline std::uint32_t slot_key(std::uint32_t a, const CellGridView& G, std::uint32_t ncells,
+                                         double x, double z, const Control* ctl) {
+  if (a < ctl->n_act) return static_cast<std::uint32_t>(G.cell_index(x, z));
+  return a < ctl->n_live ? ncells : ncells + 1;
+}
+
+__global__ void keys_kernel(std::uint32_t n, std::uint32_t ncells, const double* x, const double* z,
+                            CellGridView G, std::uint32_t* keys, const Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= n) return;
-  keys[a] = static_cast<std::uint32_t>(G.cell_index(x[a], z[a]));
+  keys[a] = slot_key(a, G, ncells, x[a], z[a], ctl);
 }
 
 // Cell starts from sorted keys: slot i starts the cells (key[i-1], key[i]]; the last slot
-// also closes the cells after it (start = n). O(n + ncells), no atomics.
+// also closes the cells after it (start = n) up to ncells + 1. O(n + ncells), no atomics.
+// start[ncells] is the number of active particles, start[ncells + 1] active + reservoir: the
+// thread that writes them stores them in the control block (n_act, n_live).
 __device__ inline void write_cell_starts(std::uint32_t i, std::uint32_t n, std::uint32_t ncells,
-                                         const std::uint32_t* skeys, std::uint32_t* start) {
+                                         const std::uint32_t* skeys, std::uint32_t* start,
+                                         Control* ctl) {
   const long long k = skeys[i];
   const long long kp = i > 0 ? static_cast<long long>(skeys[i - 1]) : -1;
+  const long long last = static_cast<long long>(ncells) + 1;
+  // (plain store loops: the first and the last slot write every empty cell before / after
+  // them, thousands of entries in one thread; the counts are set outside these loops)
   for (long long c = kp + 1; c <= k; ++c) start[c] = i;
-  if (i == n - 1)
-    for (long long c = k + 1; c <= static_cast<long long>(ncells); ++c) start[c] = n;
+  if (kp < last - 1 && last - 1 <= k) ctl->n_act = i;
+  if (kp < last && last <= k) ctl->n_live = i;
+  if (i == n - 1) {
+    for (long long c = k + 1; c <= last; ++c) start[c] = n;
+    if (k < last - 1) ctl->n_act = n;
+    if (k < last) ctl->n_live = n;
+  }
 }
 
 template <class Phys>
@@ -174,7 +239,7 @@ __global__ void permute_kernel(std::uint32_t n, std::uint32_t ncells, const std:
                                const float* __restrict__ gx, const float* __restrict__ gz,
                                double* sx, double* sz, float* svx, float* svz, float* srho,
                                std::uint32_t* sid, std::uint8_t* stype, float* sgx, float* sgz,
-                               float* p, float* c, Phys ph, const Control* ctl) {
+                               float* p, float* c, Phys ph, Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
@@ -191,15 +256,15 @@ __global__ void permute_kernel(std::uint32_t n, std::uint32_t ncells, const std:
   sgz[i] = gz[j];
   p[i] = ph.eos.pressure(r);
   c[i] = ph.eos.sound_speed(r);
-  write_cell_starts(i, n, ncells, skeys, start);
+  write_cell_starts(i, n, ncells, skeys, start, ctl);
 }
 
 __global__ void cell_start_kernel(std::uint32_t n, std::uint32_t ncells, const std::uint32_t* skeys,
-                                  std::uint32_t* start, const Control* ctl) {
+                                  std::uint32_t* start, Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
-  write_cell_starts(i, n, ncells, skeys, start);
+  write_cell_starts(i, n, ncells, skeys, start, ctl);
 }
 
 template <class Phys>
@@ -219,7 +284,7 @@ __global__ void mdbc_kernel(std::uint32_t n, ParticleView P, CellGridView G, flo
                             float* c, Phys ph, const Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
-  if (a >= n || P.type[a] != kBoundary) return;
+  if (a >= n || a >= ctl->n_act || P.type[a] != kBoundary) return;
   const float r = mdbc_boundary_density(a, P, G, ph);
   rho[a] = r;
   p[a] = ph.eos.pressure(r);
@@ -227,17 +292,25 @@ __global__ void mdbc_kernel(std::uint32_t n, ParticleView P, CellGridView G, flo
 }
 
 // The gather (Eqs. 5, 8, 9, 10) and the step's reductions (warp shuffles, one atomic per warp).
+// obc: open boundaries on, so buffer particles (types 2, 3) get no forces (imposed motion; their
+// sound speed still enters max c, as on the CPU); off: they are ordinary fluid.
 template <class Phys>
 __global__ void __launch_bounds__(128) interaction_kernel(std::uint32_t n, ParticleView P,
                                                           CellGridView G, Phys ph, float* ax,
-                                                          float* az, float* drho, Control* ctl) {
+                                                          float* az, float* drho, bool obc,
+                                                          Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
   float acc2 = 0.f, mu = 0.f, cm = 0.f;
   std::uint32_t pairs = 0;
-  if (a < n) {
+  if (a < n && a < ctl->n_act) {
     const std::uint8_t ta = P.type[a];
-    if (ta == kBoundary) {
+    if (obc && ta != kFluid && ta != kBoundary) {
+      ax[a] = 0.f;
+      az[a] = 0.f;
+      drho[a] = 0.f;
+      cm = P.c[a];
+    } else if (ta == kBoundary) {
       float d = 0.f;
       if constexpr (Phys::boundary == BoundaryKind::dbc) {
         const InteractionResult r = interact_boundary_dbc(a, P, G, ph);
@@ -284,18 +357,21 @@ __device__ inline CellGridView one_row(const CellGridView& G, int row) {
 }
 
 template <class Phys, int kPB>
-__global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_t n, ParticleView P,
+__global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_t n_cap, ParticleView P,
                                                                     CellGridView G, Phys ph,
                                                                     float* ax, float* az,
-                                                                    float* drho, Control* ctl) {
+                                                                    float* drho, bool obc,
+                                                                    Control* ctl) {
   static_assert(kPB % 32 == 0, "whole warps per row group");
   if (ctl->stop) return;
+  const std::uint32_t n = n_cap < ctl->n_act ? n_cap : ctl->n_act;
   __shared__ float s_ax[3][kPB], s_az[3][kPB], s_dr[3][kPB], s_mu[3][kPB];
   __shared__ std::uint32_t s_pairs[3][kPB];
   const int r = threadIdx.x / kPB, l = threadIdx.x % kPB;
   const std::uint32_t a = blockIdx.x * kPB + l;
   InteractionResult res;
-  if (a < n) {
+  const bool imposed = a < n && obc && P.type[a] != kFluid && P.type[a] != kBoundary;
+  if (a < n && !imposed) {
     int cx, cz;
     G.cell_of(P.x[a], P.z[a], cx, cz);
     const int row = cz - 1 + r;
@@ -322,7 +398,12 @@ __global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_
   if (a < n) {
     pairs = s_pairs[0][l] + s_pairs[1][l] + s_pairs[2][l];
     const float d = (s_dr[0][l] + s_dr[1][l]) + s_dr[2][l];
-    if (P.type[a] == kBoundary) {
+    if (imposed) {
+      ax[a] = 0.f;
+      az[a] = 0.f;
+      drho[a] = 0.f;
+      cm = P.c[a];
+    } else if (P.type[a] == kBoundary) {
       ax[a] = 0.f;
       az[a] = 0.f;
       drho[a] = Phys::boundary == BoundaryKind::dbc ? d : 0.f;
@@ -406,7 +487,8 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
                                  const float* tgx, const float* tgz, std::uint32_t* id,
                                  std::uint8_t* type, float* gx, float* gz, const float* ax,
                                  const float* az, const float* drho, float* p, float* c,
-                                 CellGridView G, std::uint32_t* keys, Phys ph, const Control* ctl) {
+                                 CellGridView G, std::uint32_t ncells, std::uint32_t* keys, Phys ph,
+                                 const Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= n) return;
@@ -416,6 +498,15 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
   type[a] = t;
   gx[a] = tgx[a];
   gz[a] = tgz[a];
+  if (a >= ctl->n_act) {  // reservoir (moved in the corrector) and dead slots: copied
+    C.x[a] = S.x[a];
+    C.z[a] = S.z[a];
+    C.vx[a] = S.vx[a];
+    C.vz[a] = S.vz[a];
+    C.rho[a] = S.rho[a];
+    keys[a] = a < ctl->n_live ? ncells : ncells + 1;
+    return;
+  }
   float rho;
   double x, z;
   if (t == kBoundary) {
@@ -444,16 +535,33 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
   keys[a] = static_cast<std::uint32_t>(G.cell_index(x, z));
 }
 
-// Corrector (physics/symplectic.h) and the guards (physics/guards.h).
+// Damping zone of the step (physics/damping.h), off when !on.
+struct DampingParams {
+  DampingZone zone;
+  bool on = false;
+};
+
+// Corrector (physics/symplectic.h), the damping zone (Eqs. 31-32, fluid only, after the
+// corrector as on the CPU) and the guards (physics/guards.h) of the active particles; the
+// inactive reservoir advances with the imposed velocity at t + dt/2 (st_mid; obc only).
 template <class Phys>
 __global__ void corrector_kernel(std::uint32_t n, SavedView S, CurView C, const std::uint8_t* type,
                                  const float* ax, const float* az, const float* drho,
-                                 GuardLimits lim, Phys ph, Control* ctl) {
+                                 GuardLimits lim, Phys ph, DampingParams damp,
+                                 const ObcState* st_mid, Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= n) return;
   const double dt = ctl->dt;
   const std::uint8_t t = type[a];
+  if (a >= ctl->n_act) {
+    if (st_mid && a < ctl->n_live) {  // CPU advance_inactive: x += dt u(x, z; t + dt/2)
+      const double x0 = S.x[a];
+      const float u = zone_velocity(*st_mid, zone_of_type(t), x0, S.z[a]);
+      C.x[a] = __dadd_rn(x0, __dmul_rn(dt, static_cast<double>(u)));
+    }
+    return;
+  }
   double x, z;
   float vx, vz, rho;
   if (t == kBoundary) {
@@ -474,6 +582,7 @@ __global__ void corrector_kernel(std::uint32_t n, SavedView S, CurView C, const 
     vx = s.vx;
     vz = s.vz;
     rho = s.rho;
+    if (damp.on && t == kFluid) apply_damping(damp.zone, x, dt, vx, vz);
     C.x[a] = x;
     C.z[a] = z;
     C.vx[a] = vx;
@@ -491,6 +600,7 @@ __global__ void finish_kernel(Control* ctl, StepRecord* rec) {
   const double t = __dadd_rn(ctl->t, ctl->dt);
   ctl->t = t;
   ctl->step += 1;
+  ctl->absorb_dt = ctl->dt;  // the low pass of the next level measurement spans this step
   const unsigned long long pairs = ctl->pairs_first + ctl->acc.pairs;
   reset_accum(ctl->acc);
   const bool fault = ctl->bad != kNoParticle;
@@ -516,18 +626,304 @@ __global__ void finish_kernel(Control* ctl, StepRecord* rec) {
   if (stop) ctl->stop = 1;
 }
 
+// ---------------------------------------------------------------- open boundaries
+// Everything the open-boundary kernels need that does not change during the run (device
+// pointers for the inlet series and the current table).
+struct ObcParams {
+  BufferZone zone[2];
+  bool has_inlet = false;
+  InletSeriesView series;  // device memory
+  ProfileTable current;    // device memory
+  float still_water_level = 0, outlet_level = 0, det_min = 0, rho_min = 0, rho_max = 0;
+  double refill_r = 0;     // kObcRefillGap * dp
+  std::uint32_t ncells = 0;
+  // absorbing open boundaries (CPU setup_absorption / update_absorption)
+  bool absorb[2] = {false, false};
+  AbsorbingStrip strip[2];
+  double h0[2] = {0, 0}, target0[2] = {0, 0};
+  double dp = 0, gravity = 0, depth = 0, tau = 0, outlet_target = 0;
+};
+
+// ObcState at t (mid = 0) or t + dt/2 (mid = 1), with the absorbing corrections now in the
+// control block: one block; thread 0 the scalar fields, every thread some values of the
+// inlet frame (physics/inlet_profile.h inlet_frame_value, the host frame_at's function).
+__global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, const Control* ctl) {
+  if (ctl->stop) return;
+  const double t = mid ? __dadd_rn(ctl->t, __dmul_rn(0.5, ctl->dt)) : ctl->t;  // CPU t_ + 0.5 dt
+  if (threadIdx.x == 0) {
+    obc_state_fields(O.zone[0], O.zone[1], O.outlet_level, O.current, O.det_min, O.rho_min,
+                     O.rho_max, static_cast<float>(ctl->du[0]), static_cast<float>(ctl->du[1]), *st);
+    if (O.has_inlet)
+      inlet_frame_header(O.series, st->inlet);
+    else
+      still_water_frame(O.still_water_level, st->inlet);
+  }
+  if (!O.has_inlet) return;
+  const InletRowWeight rw = inlet_row_weight(O.series.t, O.series.n_rows, t);
+  const int nv = O.series.n_sections * (1 + O.series.n_heights);
+  for (int k = threadIdx.x; k < nv; k += blockDim.x) inlet_frame_value(O.series, rw, k, st->inlet);
+}
+
+// Life cycle, pass 1 (CPU open_boundary_life_cycle): every live slot classified at t^n on the
+// state of the last step; type changes in place; counters; sort keys of the coming sort;
+// kObcToFluid particles listed as refill candidates (in any order: pass 3 sorts them).
+template <class Phys>
+__global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState* st, CellGridView G,
+                                    double* x, const double* z, float* vx, float* vz, float* rho,
+                                    std::uint8_t* type, std::uint8_t* act, std::uint32_t* keys,
+                                    RefillCandidate* cand, Phys ph, Control* ctl) {
+  if (ctl->stop) return;
+  const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
+  if (a >= n) return;
+  const std::uint32_t n_act = ctl->n_act, n_live = ctl->n_live, ncells = O.ncells;
+  if (a >= n_live) {
+    act[a] = kObcKeep;
+    keys[a] = ncells + 1;
+    return;
+  }
+  const double xa = x[a], za = z[a];
+  const std::uint8_t t = type[a];
+  std::uint32_t key = ncells;
+  ObcDecision d;
+  if (a < n_act) {
+    d = obc_classify_active(*st, t, xa, za);
+    const int k = d.zone;
+    key = static_cast<std::uint32_t>(G.cell_index(xa, za));
+    switch (d.action) {
+      case kObcToFluid: {
+        type[a] = kFluid;
+        atomicAdd(&ctl->cnt_in[k], 1ull);
+        const unsigned int i = atomicAdd(&ctl->n_cand, 1u);
+        if (i < kMaxCandidates)
+          cand[i] = RefillCandidate{a, k, xa - st->zone[k].normal * st->zone[k].width, za};
+        break;
+      }
+      case kObcToBuffer:
+        type[a] = type_of_zone(k);
+        vx[a] = zone_velocity(*st, k, xa, za);
+        vz[a] = 0.f;
+        atomicAdd(&ctl->cnt_out[k], 1ull);
+        break;
+      case kObcRemove:
+        if (t == kFluid) atomicAdd(&ctl->cnt_out[k], 1ull);
+        atomicAdd(&ctl->removed, 1ull);
+        key = ncells + 1;
+        break;
+      case kObcDeactivate:
+        key = ncells;
+        break;
+      default:
+        break;
+    }
+  } else {
+    d = obc_classify_inactive(*st, t, xa, za);
+    if (d.action == kObcWrap) {
+      x[a] = obc_wrapped_x(st->zone[d.zone], xa);
+    } else if (d.action == kObcActivate) {
+      vx[a] = zone_velocity(*st, d.zone, xa, za);
+      vz[a] = 0.f;
+      rho[a] = hydrostatic_density(ph.eos, ph.rho0, ph.gravity, zone_surface(*st, d.zone, xa),
+                                   static_cast<float>(za));
+      key = static_cast<std::uint32_t>(G.cell_index(xa, za));
+    }
+  }
+  act[a] = d.action;
+  keys[a] = key;
+}
+
+// Life cycle, pass 2: a buffer particle that stays (active and kept, or inactive and not
+// activated) marks every candidate site of its zone within kObcRefillGap dp as taken.
+__global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x, const double* z,
+                                   const std::uint8_t* type, const std::uint8_t* act,
+                                   const RefillCandidate* cand, int* blocked, const Control* ctl) {
+  if (ctl->stop) return;
+  const unsigned int nc = ctl->n_cand < kMaxCandidates ? ctl->n_cand : kMaxCandidates;
+  if (nc == 0) return;
+  const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
+  if (a >= n || a >= ctl->n_live) return;
+  const std::uint8_t t = type[a];
+  const bool stayer = a < ctl->n_act ? (act[a] == kObcKeep && (t == kInlet || t == kOutlet))
+                                     : act[a] != kObcActivate;
+  if (!stayer) return;
+  const int k = zone_of_type(t);
+  const double xa = x[a], za = z[a];
+  for (unsigned int j = 0; j < nc; ++j)
+    if (cand[j].zone == k && obc_site_taken(xa - cand[j].xn, za - cand[j].zn, O.refill_r))
+      blocked[j] = 1;
+}
+
+// Life cycle, pass 3 (one thread): the candidates in slot order (the CPU's loop order); each
+// free site not taken by a site accepted before it gets a new buffer particle in the next free
+// slot (active below the imposed surface, else inactive), its id from the device counter.
+__global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState* st, CellGridView G,
+                                  double* x, double* z, float* vx, float* vz, float* rho,
+                                  std::uint32_t* id, std::uint8_t* type, float* gx, float* gz,
+                                  std::uint32_t* keys, RefillCandidate* cand, int* blocked,
+                                  Control* ctl) {
+  if (ctl->stop) return;
+  const unsigned int nc = ctl->n_cand;
+  if (nc == 0) return;
+  if (nc > kMaxCandidates) {
+    ctl->fault = kFaultCandidates;
+    ctl->stop = 1;
+    return;
+  }
+  for (unsigned int i = 1; i < nc; ++i) {  // insertion sort by slot (few candidates a step)
+    const RefillCandidate c = cand[i];
+    const int b = blocked[i];
+    unsigned int j = i;
+    for (; j > 0 && cand[j - 1].slot > c.slot; --j) {
+      cand[j] = cand[j - 1];
+      blocked[j] = blocked[j - 1];
+    }
+    cand[j] = c;
+    blocked[j] = b;
+  }
+  std::uint32_t s = ctl->n_live;
+  for (unsigned int j = 0; j < nc; ++j) {
+    const RefillCandidate c = cand[j];
+    bool free = blocked[j] == 0;
+    for (unsigned int i = 0; free && i < j; ++i)
+      if (blocked[i] == 2 && cand[i].zone == c.zone &&
+          obc_site_taken(cand[i].xn - c.xn, cand[i].zn - c.zn, O.refill_r))
+        free = false;
+    if (!free) continue;
+    if (s >= cap) {
+      ctl->fault = kFaultCapacity;
+      ctl->stop = 1;
+      return;
+    }
+    if (ctl->next_id > 0xffffffffull) {
+      ctl->fault = kFaultIds;
+      ctl->stop = 1;
+      return;
+    }
+    id[s] = static_cast<std::uint32_t>(ctl->next_id++);
+    type[s] = type_of_zone(c.zone);
+    x[s] = c.xn;
+    z[s] = c.zn;
+    vx[s] = zone_velocity(*st, c.zone, c.xn, c.zn);
+    vz[s] = 0.f;
+    rho[s] = rho[c.slot];
+    gx[s] = 0.f;
+    gz[s] = 0.f;
+    keys[s] = c.zn < zone_surface(*st, c.zone, c.xn)
+                  ? static_cast<std::uint32_t>(G.cell_index(c.xn, c.zn))
+                  : O.ncells;
+    blocked[j] = 2;
+    ++s;
+    ctl->created += 1;
+  }
+  for (unsigned int j = 0; j < nc; ++j) blocked[j] = 0;
+  ctl->n_cand = 0;
+}
+
+// Absorbing strips: weight sums over the active fluid particles, deterministic (a fixed
+// shared-memory tree per block, one partial per block; absorb_kernel adds the partials in a
+// fixed order), so runs repeat bit for bit.
+constexpr int kStripBlock = 256;
+
+__global__ void __launch_bounds__(kStripBlock) strip_kernel(std::uint32_t n, ObcParams O,
+                                                            const double* x, const std::uint8_t* type,
+                                                            double2* part, const Control* ctl) {
+  if (ctl->stop) return;
+  __shared__ double s0[kStripBlock], s1[kStripBlock];
+  const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
+  double w0 = 0, w1 = 0;
+  if (a < n && a < ctl->n_act && type[a] == kFluid) {
+    w0 = strip_weight(O.strip[0], x[a]);
+    w1 = strip_weight(O.strip[1], x[a]);
+  }
+  s0[threadIdx.x] = w0;
+  s1[threadIdx.x] = w1;
+  __syncthreads();
+  for (int o = kStripBlock / 2; o > 0; o >>= 1) {
+    if (threadIdx.x < o) {
+      s0[threadIdx.x] += s0[threadIdx.x + o];
+      s1[threadIdx.x] += s1[threadIdx.x + o];
+    }
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) part[blockIdx.x] = make_double2(s0[0], s1[0]);
+}
+
+// Levels, low pass and Flather corrections of the step (CPU update_absorption), written into
+// the control block and into the ObcState at t^n (used by both force evaluations). One block:
+// the partials of strip_kernel summed in a fixed order.
+__global__ void __launch_bounds__(kStripBlock) absorb_kernel(ObcParams O, const double2* part,
+                                                             unsigned int nparts, ObcState* st,
+                                                             Control* ctl) {
+  if (ctl->stop) return;
+  __shared__ double s0[kStripBlock], s1[kStripBlock];
+  double w0 = 0, w1 = 0;
+  for (unsigned int i = threadIdx.x; i < nparts; i += kStripBlock) {
+    w0 += part[i].x;
+    w1 += part[i].y;
+  }
+  s0[threadIdx.x] = w0;
+  s1[threadIdx.x] = w1;
+  __syncthreads();
+  for (int o = kStripBlock / 2; o > 0; o >>= 1) {
+    if (threadIdx.x < o) {
+      s0[threadIdx.x] += s0[threadIdx.x + o];
+      s1[threadIdx.x] += s1[threadIdx.x + o];
+    }
+    __syncthreads();
+  }
+  if (threadIdx.x != 0) return;
+  const double wsum[2] = {s0[0], s1[0]};
+  const double target[2] = {O.has_inlet ? inlet_target_level(st->inlet, O.depth) : 0.0,
+                            O.outlet_target};
+  for (int k = 0; k < 2; ++k) {
+    if (!O.absorb[k]) continue;
+    const double h = strip_column_height(wsum[k], O.dp);
+    const double raw = (h - O.h0[k]) - (target[k] - O.target0[k]);
+    ctl->eta_raw[k] = raw;
+    ctl->eta_filtered[k] = low_pass(ctl->eta_filtered[k], raw, ctl->absorb_dt, O.tau);
+    ctl->du[k] = flather_correction(st->zone[k].normal, O.gravity, O.depth, ctl->eta_filtered[k], 0.0);
+  }
+  st->absorb_du[0] = static_cast<float>(ctl->du[0]);
+  st->absorb_du[1] = static_cast<float>(ctl->du[1]);
+}
+
+// Imposed velocity and extrapolated density of the active buffer particles (buffer_impose;
+// reads fluid densities only, so writing the buffer entries in place is race-free), their EOS;
+// in the corrector also the state at t^n (vx0 != nullptr), as the CPU does.
+template <class Phys>
+__global__ void impose_kernel(std::uint32_t n, ParticleView P, CellGridView G, const ObcState* st,
+                              Phys ph, float* vx, float* vz, float* rho, float* p, float* c,
+                              float* vx0, float* vz0, float* rho0, const Control* ctl) {
+  if (ctl->stop) return;
+  const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
+  if (a >= n || a >= ctl->n_act) return;
+  const std::uint8_t t = P.type[a];
+  if (t != kInlet && t != kOutlet) return;
+  const BufferImposed r = buffer_impose(a, *st, P, G, ph);
+  vx[a] = r.vx;
+  vz[a] = r.vz;
+  rho[a] = r.rho;
+  p[a] = ph.eos.pressure(r.rho);
+  c[a] = ph.eos.sound_speed(r.rho);
+  if (vx0) {
+    vx0[a] = r.vx;
+    vz0[a] = r.vz;
+    rho0[a] = r.rho;
+  }
+}
+
 unsigned grid_of(std::uint32_t n, unsigned block) { return (n + block - 1) / block; }
 
 // ---------------------------------------------------------------- the solver
 template <class Phys>
 class SolverCuda final : public Solver {
  public:
-  SolverCuda(const RunConfig& cfg, ParticleSet ps, const Phys& ph, const CudaOptions& opt)
+  SolverCuda(const RunConfig& cfg, ParticleSet ps, const Phys& ph, const CudaOptions& opt,
+             const OpenBoundaryInputs& obc)
       : cfg_(cfg), ph_(ph), opt_(opt), ps_(std::move(ps)) {
     if (ps_.size() == 0) throw InputError("no particles");
     if (ps_.size() >= 0xffffffffull) throw InputError("too many particles for 32-bit indices");
+    require_features(cfg);
     if (!device_available()) throw std::runtime_error("--backend cuda: no CUDA device available");
-    n_ = static_cast<std::uint32_t>(ps_.size());
     for (std::size_t i = 0; i < ps_.size(); ++i)
       if (ps_.type[i] == kBoundary) ps_.vx[i] = ps_.vz[i] = 0.f;  // fixed boundary: v = 0
 
@@ -536,8 +932,33 @@ class SolverCuda final : public Solver {
                     2.0 * cfg.h * (1.0 + 1e-6));
     grid_ = cells.view();
     ncells_ = static_cast<std::uint32_t>(cells.ncx()) * static_cast<std::uint32_t>(cells.ncz());
+    obc_ = kHaveOpenBoundaries && cfg.open_boundaries;
+    damp_.on = kHaveDamping && cfg.damping;
+    damp_.zone.x0 = cfg.damping_x0;
+    damp_.zone.x1 = cfg.damping_x1;
+    damp_.zone.beta = static_cast<float>(cfg.damping_beta);
+    damp_.zone.damp_x = cfg.damping_x;
+    damp_.zone.damp_z = cfg.damping_z;
+    // Keys: cells [0, ncells); with open boundaries also ncells (reservoir), ncells + 1 (dead).
     key_bits_ = 1;
-    while ((1ull << key_bits_) < ncells_) ++key_bits_;
+    const unsigned long long max_key = obc_ ? ncells_ + 1ull : ncells_ - 1ull;
+    while ((1ull << key_bits_) <= max_key) ++key_bits_;
+    ParticleSet all;  // the slots: active, reservoir, free
+    std::uint32_t n_act = 0, n_live = 0;
+    if (obc_) {
+      ObcSetup su = setup_open_boundary_particles(cfg, obc, ph.eos, ph.rho0, ph.gravity, ps_);
+      n_act = static_cast<std::uint32_t>(ps_.size());
+      n_live = static_cast<std::uint32_t>(ps_.size() + su.inactive.size());
+      const std::size_t cap = n_live + std::max<std::size_t>(n_live / 4, 4096);
+      if (cap >= 0xffffffffull) throw InputError("too many particles for 32-bit indices");
+      all = ps_;
+      for (std::size_t i = 0; i < su.inactive.size(); ++i) all.append_from(su.inactive, i);
+      all.resize(cap);  // free slots: zeros (key ncells + 1 until used)
+      setup_obc_device(cfg, obc, su);
+    } else {
+      n_act = n_live = static_cast<std::uint32_t>(ps_.size());
+    }
+    n_ = obc_ ? static_cast<std::uint32_t>(all.size()) : n_act;
     gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
     lim_ = GuardLimits{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
@@ -553,8 +974,8 @@ class SolverCuda final : public Solver {
     skeys_.allocate(n_);
     order1_.allocate(n_);
     order2_.allocate(n_);
-    start1_.allocate(ncells_ + 1);
-    start2_.allocate(ncells_ + 1);
+    start1_.allocate(ncells_ + 2);
+    start2_.allocate(ncells_ + 2);
     {
       std::vector<std::uint32_t> ident(n_);
       for (std::uint32_t i = 0; i < n_; ++i) ident[i] = i;
@@ -575,14 +996,80 @@ class SolverCuda final : public Solver {
     ctl_h_->max_step = opt_.max_steps >= 0 ? static_cast<unsigned long long>(opt_.max_steps) : ~0ull;
     ctl_h_->lookahead = opt_.lookahead ? 1 : 0;
     ctl_h_->bad = kNoParticle;
+    ctl_h_->n_act = n_act;
+    ctl_h_->n_live = n_live;
+    ctl_h_->created = obc_created_;
+    ctl_h_->next_id = obc_next_id_;
+    if (obc_) {
+      act_.allocate(n_);
+      cand_.allocate(kMaxCandidates);
+      blocked_.allocate(kMaxCandidates);
+      check(cudaMemset(blocked_.ptr, 0, kMaxCandidates * sizeof(int)), "memset");
+      st_t_.allocate(1);
+      st_mid_.allocate(1);
+      strip_part_.allocate(grid_of(n_, kStripBlock));
+      check(cudaMemset(st_t_.ptr, 0, sizeof(ObcState)), "memset");
+      check(cudaMemset(st_mid_.ptr, 0, sizeof(ObcState)), "memset");
+    }
 
     std::size_t bytes = 0;
     check(cub::DeviceRadixSort::SortPairs(nullptr, bytes, keys_.ptr, skeys_.ptr, ident_.ptr,
                                           order1_.ptr, static_cast<int>(n_), 0, key_bits_),
           "sort size");
     sort_tmp_.allocate(std::max<std::size_t>(bytes, 1));
-    upload_state();
+    upload_state(obc_ ? all : ps_);
     build_graph();
+  }
+
+  // Open boundaries: the inlet series and current table in device memory, the constant
+  // parameters of the kernels, the absorbing strips' levels at t = 0 (CPU setup_absorption).
+  void setup_obc_device(const RunConfig& cfg, const OpenBoundaryInputs& in, const ObcSetup& su) {
+    ObcParams& O = obc_p_;
+    O.zone[0] = su.zones[0];
+    O.zone[1] = su.zones[1];
+    O.has_inlet = in.has_inlet;
+    if (in.has_inlet) {
+      series_xs_.upload(in.inlet.x_sections);
+      series_h_.upload(in.inlet.heights);
+      series_t_.upload(in.inlet.t);
+      series_zs_.upload(in.inlet.zs);
+      series_u_.upload(in.inlet.u);
+      O.series = in.inlet.view();
+      O.series.x_sections = series_xs_.ptr;
+      O.series.heights = series_h_.ptr;
+      O.series.t = series_t_.ptr;
+      O.series.zs = series_zs_.ptr;
+      O.series.u = series_u_.ptr;
+    }
+    if (in.has_current) {
+      current_z_.upload(in.current.z);
+      current_u_.upload(in.current.u);
+      O.current = ProfileTable{static_cast<int>(in.current.z.size()), current_z_.ptr, current_u_.ptr};
+    }
+    O.still_water_level = static_cast<float>(cfg.still_water_level);
+    O.outlet_level = static_cast<float>(cfg.outlet_level);
+    O.det_min = static_cast<float>(cfg.obc_det_min);
+    O.rho_min = static_cast<float>(cfg.rho_min);
+    O.rho_max = static_cast<float>(cfg.rho_max);
+    O.refill_r = kObcRefillGap * cfg.dp;
+    O.ncells = ncells_;
+    O.absorb[0] = cfg.inlet_absorption;
+    O.absorb[1] = cfg.outlet_absorption;
+    absorbing_ = O.absorb[0] || O.absorb[1];
+    O.dp = cfg.dp;
+    O.gravity = cfg.gravity;
+    O.depth = cfg.still_water_level;
+    O.tau = cfg.absorption_tau;
+    O.outlet_target = cfg.outlet_level - cfg.still_water_level;
+    if (absorbing_) {
+      O.strip[0] = AbsorbingStrip{cfg.inlet_x, 1.0, cfg.absorption_strip};
+      O.strip[1] = AbsorbingStrip{cfg.outlet_x, -1.0, cfg.absorption_strip};
+      strip_heights_host(ps_, O.strip, cfg.dp, O.h0);
+      O.target0[0] = in.has_inlet ? inlet_target_level(in.inlet.frame_at(0.0), cfg.still_water_level) : 0.0;
+      O.target0[1] = O.outlet_target;
+    }
+    obc_created_ = su.created;
+    obc_next_id_ = su.next_id;
   }
 
   ~SolverCuda() override {
@@ -640,6 +1127,12 @@ class SolverCuda final : public Solver {
     const CellGridView G = grid(start2_.ptr, order2_.ptr);
     eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     enqueue_cells(cur_.x.ptr, cur_.z.ptr, stream_);
+    if (obc_) {  // as the CPU: buffer conditions imposed at t before the evaluation
+      obc_state_kernel<<<1, 256, 0, stream_>>>(obc_p_, 0, st_t_.ptr, ctl_.ptr);
+      impose_kernel<<<grid_of(n_, 128), 128, 0, stream_>>>(n_, P, G, st_t_.ptr, ph_, cur_.vx.ptr,
+                                                            cur_.vz.ptr, cur_.rho.ptr, p_.ptr,
+                                                            c_.ptr, nullptr, nullptr, nullptr, ctl_.ptr);
+    }
     if constexpr (Phys::boundary == BoundaryKind::mdbc)
       mdbc_kernel<<<grid_of(n_, 128), 128, 0, stream_>>>(n_, P, G, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     launch_gather(P, G, stream_, gather_);
@@ -647,10 +1140,11 @@ class SolverCuda final : public Solver {
     check(cudaMemcpyAsync(ctl_h_, ctl_.ptr, sizeof(Control), cudaMemcpyDeviceToHost, stream_), "ctl");
     check(cudaStreamSynchronize(stream_), "force evaluation");
     host_valid_ = false;
-    ax_.download(out.ax);
-    az_.download(out.az);
-    drho_.download(out.drho);
-    cur_.rho.download(out.rho);
+    const std::size_t na = ctl_h_->n_act;
+    ax_.download(out.ax, na);
+    az_.download(out.az, na);
+    drho_.download(out.drho, na);
+    cur_.rho.download(out.rho, na);
     const Accum& acc = ctl_h_->acc;
     out.pairs = acc.pairs;
     out.mu_max = bits_float(acc.mu_bits);
@@ -660,9 +1154,25 @@ class SolverCuda final : public Solver {
 
   double time() const override { return t_; }
   std::uint64_t step_count() const override { return step_; }
-  std::uint64_t created() const override { return 0; }
-  std::uint64_t removed() const override { return 0; }
+  // Counters as of the last batch (read them when no step is pending, as the state).
+  std::uint64_t created() const override { return ctl_h_->created; }
+  std::uint64_t removed() const override { return ctl_h_->removed; }
+  OpenBoundaryCounters open_boundary_counters() const override {
+    OpenBoundaryCounters c;
+    if (!obc_) return c;
+    const Control& k = *ctl_h_;
+    c.n_inactive = k.n_live - k.n_act;
+    for (int z = 0; z < 2; ++z) {
+      c.mass_in[z] = static_cast<double>(k.cnt_in[z]) * cfg_.mass_fluid;
+      c.mass_out[z] = static_cast<double>(k.cnt_out[z]) * cfg_.mass_fluid;
+      c.eta_raw[z] = k.eta_raw[z];
+      c.eta_filtered[z] = k.eta_filtered[z];
+      c.du[z] = k.du[z];
+    }
+    return c;
+  }
   std::string name() const override { return "cuda"; }
+  std::size_t capacity() const { return n_; }
 
   std::size_t pending() const { return count_ - pos_; }
   int gather_mode() const { return gather_; }
@@ -770,30 +1280,32 @@ class SolverCuda final : public Solver {
     return g;
   }
 
-  void upload_state() {
-    check(cudaMemcpy(cur_.x.ptr, ps_.x.data(), n_ * sizeof(double), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(cur_.z.ptr, ps_.z.data(), n_ * sizeof(double), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(cur_.vx.ptr, ps_.vx.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(cur_.vz.ptr, ps_.vz.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(cur_.rho.ptr, ps_.rho.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(stat_.id.ptr, ps_.id.data(), n_ * sizeof(std::uint32_t), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(stat_.type.ptr, ps_.type.data(), n_, cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(stat_.gx.ptr, ps_.gx.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(stat_.gz.ptr, ps_.gz.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
+  // All n_ slots (active, reservoir, free); ps_ keeps the active ones.
+  void upload_state(const ParticleSet& all) {
+    check(cudaMemcpy(cur_.x.ptr, all.x.data(), n_ * sizeof(double), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(cur_.z.ptr, all.z.data(), n_ * sizeof(double), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(cur_.vx.ptr, all.vx.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(cur_.vz.ptr, all.vz.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(cur_.rho.ptr, all.rho.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(stat_.id.ptr, all.id.data(), n_ * sizeof(std::uint32_t), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(stat_.type.ptr, all.type.data(), n_, cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(stat_.gx.ptr, all.gx.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(stat_.gz.ptr, all.gz.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
     host_valid_ = true;
   }
 
+  // The active particles [0, n_act) (the reservoir is not in particles(), as on the CPU).
   void download_state() {
-    ps_.resize(n_);
-    cur_.x.download(ps_.x);
-    cur_.z.download(ps_.z);
-    cur_.vx.download(ps_.vx);
-    cur_.vz.download(ps_.vz);
-    cur_.rho.download(ps_.rho);
-    stat_.id.download(ps_.id);
-    stat_.type.download(ps_.type);
-    stat_.gx.download(ps_.gx);
-    stat_.gz.download(ps_.gz);
+    const std::size_t na = ctl_h_->n_act;
+    cur_.x.download(ps_.x, na);
+    cur_.z.download(ps_.z, na);
+    cur_.vx.download(ps_.vx, na);
+    cur_.vz.download(ps_.vz, na);
+    cur_.rho.download(ps_.rho, na);
+    stat_.id.download(ps_.id, na);
+    stat_.type.download(ps_.type, na);
+    stat_.gx.download(ps_.gx, na);
+    stat_.gz.download(ps_.gz, na);
     host_valid_ = true;
   }
 
@@ -801,15 +1313,15 @@ class SolverCuda final : public Solver {
   void launch_gather(const ParticleView& P, const CellGridView& G, cudaStream_t s, int mode) {
     if (mode == 3)
       interaction_split_kernel<Phys, kSplitPB><<<grid_of(n_, kSplitPB), 3 * kSplitPB, 0, s>>>(
-          n_, P, G, ph_, ax_.ptr, az_.ptr, drho_.ptr, ctl_.ptr);
+          n_, P, G, ph_, ax_.ptr, az_.ptr, drho_.ptr, obc_, ctl_.ptr);
     else
       interaction_kernel<<<grid_of(n_, 128), 128, 0, s>>>(n_, P, G, ph_, ax_.ptr, az_.ptr,
-                                                         drho_.ptr, ctl_.ptr);
+                                                         drho_.ptr, obc_, ctl_.ptr);
   }
 
   // keys of (x, z), sort -> order2, cell starts 2.
   void enqueue_cells(const double* x, const double* z, cudaStream_t s) {
-    keys_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, x, z, grid_, keys_.ptr, ctl_.ptr);
+    keys_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, ncells_, x, z, grid_, keys_.ptr, ctl_.ptr);
     sort(order2_.ptr, s);
     cell_start_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, ncells_, skeys_.ptr, start2_.ptr, ctl_.ptr);
   }
@@ -827,8 +1339,22 @@ class SolverCuda final : public Solver {
   void enqueue_step(cudaStream_t s, Mark&& mark) {
     const unsigned g256 = grid_of(n_, 256), g128 = grid_of(n_, 128);
     Control* ctl = ctl_.ptr;
-    // ---- between steps: sort by cell and reorder (manage_particles)
-    keys_kernel<<<g256, 256, 0, s>>>(n_, cur_.x.ptr, cur_.z.ptr, grid_, keys_.ptr, ctl);
+    // ---- between steps: [open-boundary life cycle], sort by cell and reorder (manage_particles)
+    if (obc_) {
+      obc_state_kernel<<<1, 256, 0, s>>>(obc_p_, 0, st_t_.ptr, ctl);
+      obc_classify_kernel<<<g256, 256, 0, s>>>(n_, obc_p_, st_t_.ptr, grid_, cur_.x.ptr, cur_.z.ptr,
+                                               cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, stat_.type.ptr,
+                                               act_.ptr, keys_.ptr, cand_.ptr, ph_, ctl);
+      obc_blocked_kernel<<<g256, 256, 0, s>>>(n_, obc_p_, cur_.x.ptr, cur_.z.ptr, stat_.type.ptr,
+                                              act_.ptr, cand_.ptr, blocked_.ptr, ctl);
+      obc_create_kernel<<<1, 1, 0, s>>>(n_, obc_p_, st_t_.ptr, grid_, cur_.x.ptr, cur_.z.ptr,
+                                        cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, stat_.id.ptr,
+                                        stat_.type.ptr, stat_.gx.ptr, stat_.gz.ptr, keys_.ptr,
+                                        cand_.ptr, blocked_.ptr, ctl);
+      mark("obc life cycle");
+    } else {
+      keys_kernel<<<g256, 256, 0, s>>>(n_, ncells_, cur_.x.ptr, cur_.z.ptr, grid_, keys_.ptr, ctl);
+    }
     sort(order1_.ptr, s);
     permute_kernel<<<g256, 256, 0, s>>>(
         n_, ncells_, order1_.ptr, skeys_.ptr, start1_.ptr, cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr,
@@ -839,6 +1365,19 @@ class SolverCuda final : public Solver {
     // ---- predictor: forces at t^n on the sorted state (order = identity)
     const ParticleView P1 = saved_view();
     const CellGridView G1 = grid(start1_.ptr, ident_.ptr);
+    if (obc_) {
+      if (absorbing_) {  // levels at t^n after the life cycle; corrections for this step
+        strip_kernel<<<grid_of(n_, kStripBlock), kStripBlock, 0, s>>>(
+            n_, obc_p_, saved_.x.ptr, tmp_.type.ptr, strip_part_.ptr, ctl);
+        absorb_kernel<<<1, kStripBlock, 0, s>>>(obc_p_, strip_part_.ptr, grid_of(n_, kStripBlock),
+                                                st_t_.ptr, ctl);
+        mark("absorption");
+      }
+      impose_kernel<<<g128, 128, 0, s>>>(n_, P1, G1, st_t_.ptr, ph_, saved_.vx.ptr, saved_.vz.ptr,
+                                         saved_.rho.ptr, p_.ptr, c_.ptr, nullptr, nullptr, nullptr,
+                                         ctl);
+      mark("impose 1");
+    }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
       mdbc_kernel<<<g128, 128, 0, s>>>(n_, P1, G1, saved_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl);
       mark("mdbc 1");
@@ -846,13 +1385,14 @@ class SolverCuda final : public Solver {
     launch_gather(P1, G1, s, gather_);
     mark("forces 1");
     dt_kernel<<<1, 1, 0, s>>>(ctl, cfg_.cfl, cfg_.h, cfg_.c0, records_.ptr);
+    if (obc_) obc_state_kernel<<<1, 256, 0, s>>>(obc_p_, 1, st_mid_.ptr, ctl);  // at t + dt/2
     mark("dt");
     const SavedView S{saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho.ptr};
     const CurView C{cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr};
     predictor_kernel<<<g256, 256, 0, s>>>(n_, S, C, tmp_.id.ptr, tmp_.type.ptr, tmp_.gx.ptr,
                                           tmp_.gz.ptr, stat_.id.ptr, stat_.type.ptr, stat_.gx.ptr,
                                           stat_.gz.ptr, ax_.ptr, az_.ptr, drho_.ptr, p_.ptr,
-                                          c_.ptr, grid_, keys_.ptr, ph_, ctl);
+                                          c_.ptr, grid_, ncells_, keys_.ptr, ph_, ctl);
     mark("predictor");
     // ---- corrector: cell list rebuilt at the half step (the arrays stay in place)
     sort(order2_.ptr, s);
@@ -860,6 +1400,12 @@ class SolverCuda final : public Solver {
     mark("cell list 2");
     const ParticleView P2 = cur_view();
     const CellGridView G2 = grid(start2_.ptr, order2_.ptr);
+    if (obc_) {  // imposed at t + dt/2, also the state at t^n of the buffer (CPU: corrector = true)
+      impose_kernel<<<g128, 128, 0, s>>>(n_, P2, G2, st_mid_.ptr, ph_, cur_.vx.ptr, cur_.vz.ptr,
+                                         cur_.rho.ptr, p_.ptr, c_.ptr, saved_.vx.ptr,
+                                         saved_.vz.ptr, saved_.rho.ptr, ctl);
+      mark("impose 2");
+    }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
       mdbc_kernel<<<g128, 128, 0, s>>>(n_, P2, G2, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl);
       mark("mdbc 2");
@@ -867,9 +1413,9 @@ class SolverCuda final : public Solver {
     launch_gather(P2, G2, s, gather_);
     mark("forces 2");
     corrector_kernel<<<g256, 256, 0, s>>>(n_, S, C, stat_.type.ptr, ax_.ptr, az_.ptr, drho_.ptr,
-                                          lim_, ph_, ctl);
+                                          lim_, ph_, damp_, obc_ ? st_mid_.ptr : nullptr, ctl);
     finish_kernel<<<1, 1, 0, s>>>(ctl, records_.ptr);
-    mark("corrector + guards");
+    mark(damp_.on ? "corrector + damping + guards" : "corrector + guards");
     check(cudaGetLastError(), "step kernels");
   }
 
@@ -907,6 +1453,10 @@ class SolverCuda final : public Solver {
     count_ = static_cast<std::size_t>(ctl_h_->rec_count);
     pos_ = 0;
     host_valid_ = false;
+    if (ctl_h_->fault >= kFaultObc) {
+      pos_ = count_;
+      throw std::runtime_error(obc_fault_text(ctl_h_->fault));
+    }
     if (count_ == 0) throw std::runtime_error("CUDA solver: a batch ran no step");
   }
 
@@ -961,6 +1511,18 @@ class SolverCuda final : public Solver {
     fill(in, a, f == Fault::none ? Fault::not_finite : f, r.dt);
   }
 
+  std::string obc_fault_text(int f) const {
+    const std::string at = " (open boundaries, at t = " + std::to_string(ctl_h_->t) + " s, step " +
+                           std::to_string(ctl_h_->step) + ")";
+    if (f == kFaultCapacity)
+      return "CUDA solver: more particles than the device capacity of " + std::to_string(n_) +
+             " slots (initial particles incl. the inactive reservoir + 25 %)" + at;
+    if (f == kFaultCandidates)
+      return "CUDA solver: more than " + std::to_string(kMaxCandidates) +
+             " buffer particles crossed into the fluid in one step" + at;
+    return "CUDA solver: particle ids exhausted (32 bits)" + at;
+  }
+
   void fill(Instability& in, std::size_t a, Fault f, double dt) const {
     in = instability_of(ps_, a, f, t_, step_, dt);
   }
@@ -968,7 +1530,19 @@ class SolverCuda final : public Solver {
   RunConfig cfg_;
   Phys ph_;
   CudaOptions opt_;
-  ParticleSet ps_;  // host copy of the state (valid when host_valid_)
+  ParticleSet ps_;  // host copy of the active particles (valid when host_valid_)
+  // open boundaries and damping
+  bool obc_ = false, absorbing_ = false;
+  DampingParams damp_;
+  ObcParams obc_p_;
+  std::uint64_t obc_created_ = 0, obc_next_id_ = 0;
+  DeviceArray<double> series_xs_, series_h_, series_t_;
+  DeviceArray<float> series_zs_, series_u_, current_z_, current_u_;
+  DeviceArray<ObcState> st_t_, st_mid_;  // ObcState at t^n and t^n + dt/2 (device-built)
+  DeviceArray<std::uint8_t> act_;        // life-cycle action per slot
+  DeviceArray<RefillCandidate> cand_;
+  DeviceArray<int> blocked_;
+  DeviceArray<double2> strip_part_;      // per-block strip weight sums
   bool host_valid_ = false;
   std::uint32_t n_ = 0, ncells_ = 0;
   int key_bits_ = 1;
@@ -1009,11 +1583,11 @@ std::string device_name() {
 }
 
 std::unique_ptr<Solver> make_cuda_solver(const RunConfig& cfg, ParticleSet particles,
-                                         const CudaOptions& opt) {
+                                         const CudaOptions& opt, const OpenBoundaryInputs& obc) {
   std::unique_ptr<Solver> solver;
   dispatch_physics(cfg, [&](const auto& ph) {
     using Phys = std::decay_t<decltype(ph)>;
-    solver = std::make_unique<SolverCuda<Phys>>(cfg, std::move(particles), ph, opt);
+    solver = std::make_unique<SolverCuda<Phys>>(cfg, std::move(particles), ph, opt, obc);
   });
   return solver;
 }
@@ -1026,7 +1600,8 @@ InteractionFields evaluate_forces(const RunConfig& cfg, const ParticleSet& ps) {
 }
 
 BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long warmup,
-                      long long steps, int profile_steps, int gather) {
+                      long long steps, int profile_steps, int gather,
+                      const OpenBoundaryInputs& obc) {
   RunConfig cfg = cfg_in;
   cfg.t_end = 1e30;  // no output times, no end inside the benchmark
   cfg.dt_out = 1e30;
@@ -1043,8 +1618,9 @@ BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long 
     opt.lookahead = true;
     opt.max_batch = 4096;
     opt.gather = gather;
-    SolverCuda<Phys> s(cfg, std::move(particles), ph, opt);
+    SolverCuda<Phys> s(cfg, std::move(particles), ph, opt, obc);
     check(cudaMemGetInfo(&free1, &total), "meminfo");
+    res.capacity = s.capacity();
     s.run_steps_unchecked(warmup);
     const unsigned long long p0 = s.pairs_run();
     const auto t0 = std::chrono::steady_clock::now();
@@ -1065,6 +1641,10 @@ BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long 
     if (pairs_other != pairs_force)
       throw std::runtime_error("benchmark: the two gather layouts count different pairs");
     res.sim_time = s.time();
+    res.created = s.created();
+    res.removed = s.removed();
+    res.n_active = s.particles().size();
+    res.n_inactive = s.open_boundary_counters().n_inactive;
   });
   res.bytes_per_particle = static_cast<double>(free0 - free1) / res.particles;
   return res;

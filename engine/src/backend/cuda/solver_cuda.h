@@ -1,7 +1,8 @@
 // CUDA backend (sm_90). Host-side API, includable without CUDA. The device code is in
 // solver_cuda.cu and runs the same physics functions (src/physics/) as the CPU backend:
 // mDBC/DBC boundary density, EOS, the interaction gathers, the CFL step, the symplectic
-// predictor/corrector and the instability guards. See docs/performance.md for the design
+// predictor/corrector, the instability guards, and the open inlet/outlet buffers (life cycle,
+// imposed values, inactive reservoir, refilling, Flather absorption) and the damping zone. See docs/performance.md for the design
 // (device radix sort by cell, one CUDA graph per step, dt reduced on the device, batches of
 // steps between output times) and the measured figures.
 #pragma once
@@ -13,6 +14,7 @@
 #include "core/particles.h"
 #include "core/run_config.h"
 #include "core/solver.h"
+#include "io/inlet_series.h"
 
 namespace wcf {
 namespace cuda {
@@ -40,9 +42,14 @@ struct CudaOptions {
 };
 
 // Builds the CUDA solver for the physics selected by `cfg`. Throws std::runtime_error on
-// CUDA errors (no device, out of memory) and InputError like the CPU solver.
+// CUDA errors (no device, out of memory) and InputError like the CPU solver. `obc`: the inlet
+// series and current profile (read_open_boundary_inputs) when open_boundaries = on, as for
+// make_cpu_solver. With open boundaries the device holds a fixed capacity of particle slots
+// (initial particles incl. the inactive reservoir + max(25 %, 4096)); exceeding it, or more
+// than 16384 refills in one step, throws std::runtime_error from step().
 std::unique_ptr<Solver> make_cuda_solver(const RunConfig& cfg, ParticleSet particles,
-                                         const CudaOptions& opt = CudaOptions{});
+                                         const CudaOptions& opt = CudaOptions{},
+                                         const OpenBoundaryInputs& obc = OpenBoundaryInputs{});
 
 // One force evaluation on the device at the given state (the state is not reordered).
 // Results in the order of `ps`. Throws std::runtime_error on CUDA errors.
@@ -70,13 +77,17 @@ struct BenchResult {
   double bytes_per_particle = 0;       // device memory taken by the solver / particles
   double sim_time = 0;                 // simulated time reached
   std::vector<PhaseTime> phases;       // un-graphed step with events between phases
+  std::size_t capacity = 0;            // device particle slots
+  std::size_t n_active = 0, n_inactive = 0;  // at the end (open boundaries)
+  std::uint64_t created = 0, removed = 0;     // since t = 0 (open boundaries)
 };
 
 // Runs `warmup` steps, then `steps` timed steps through the look-ahead path (a single batch
 // chain, no outputs), then `profile_steps` steps phase by phase, then times the gather kernel.
 // gather: as CudaOptions::gather.
 BenchResult benchmark(const RunConfig& cfg, ParticleSet particles, long long warmup,
-                      long long steps, int profile_steps, int gather = 0);
+                      long long steps, int profile_steps, int gather = 0,
+                      const OpenBoundaryInputs& obc = OpenBoundaryInputs{});
 
 }  // namespace cuda
 }  // namespace wcf

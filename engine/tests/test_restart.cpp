@@ -1,0 +1,454 @@
+// Checkpoint / restart (io/checkpoint.h, --restart) and output failures (io/atomic_file.h):
+// the checkpoint file round-trips and rejects corruption; a flume with open boundaries, waves on
+// a current, absorbing inlet and outlet and a damping zone, stopped and restarted twice (once
+// from a checkpoint older than the files after it), writes the same snapshots bit for bit as an
+// uninterrupted run on the CPU with the same thread count; a full file-size limit and an out/
+// that is a file stop the run with exit status 4 and a message naming the path.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+
+#include "app/simulation.h"
+#include "io/checkpoint.h"
+#include "io/snapshot.h"
+#include "test_util.h"
+
+using namespace wcf;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("wcf_restart_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+void spit(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << s;
+}
+
+std::vector<std::string> lines_of(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(f, l);) v.push_back(l);
+  return v;
+}
+
+ParticleSet random_set(std::size_t n, unsigned seed, bool buffers_only) {
+  ParticleSet ps;
+  unsigned s = seed;
+  auto rnd = [&] {
+    s = s * 1664525u + 1013904223u;
+    return (s >> 8) / double(1u << 24);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    ps.push_back(static_cast<std::uint32_t>(1000 + 7 * i + seed),
+                 static_cast<std::uint8_t>(buffers_only ? 2 + i % 2 : i % 4), rnd() * 3 - 1,
+                 rnd() * 0.7, float(rnd() - 0.5), float(rnd() - 0.5), float(990 + 20 * rnd()),
+                 float(rnd() * 0.01), float(rnd() * 0.02));
+  return ps;
+}
+
+void expect_same(const ParticleSet& a, const ParticleSet& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.type, b.type);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.z, b.z);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vz, b.vz);
+  EXPECT_EQ(a.rho, b.rho);
+  EXPECT_EQ(a.gx, b.gx);
+  EXPECT_EQ(a.gz, b.gz);
+}
+
+// ------------------------------------------------------------------ a flume case on disk
+
+struct FlumeCase {
+  RunConfig cfg;
+  ParticleSet ps;
+};
+
+// Fluid [0, 1] x [0, 0.3] m at dp = 0.025 m carrying U = 0.1 m/s, bed of 5 layers under the
+// buffers too (the solver creates the buffers' lattice), a wave of 0.01 m amplitude and 1 s
+// period at the inlet, a uniform current at the outlet, Flather absorption at both ends and a
+// damping zone on vz over [0.7, 1] m.
+FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_out) {
+  FlumeCase f;
+  test::TankGeometry g;
+  g.length = 1.0;
+  g.depth = 0.3;
+  g.dp = 0.025;
+  RunConfig& c = f.cfg;
+  c = test::tank_config(g);
+  c.case_name = "restart_flume";
+  const double dp = g.dp, d = g.depth, U = 0.1;
+  const int nb = 8, nl = 5;
+  const double w = nb * dp;
+  c.domain_xmin = -w - 0.2;
+  c.domain_xmax = g.length + w + 0.2;
+  c.domain_zmin = -0.2;
+  c.domain_zmax = d + 0.4;
+  c.open_boundaries = true;
+  c.inlet_x = 0.0;
+  c.outlet_x = g.length;
+  c.buffer_layers = nb;
+  c.inlet_file = "inlet.dat";
+  c.current_file = "current.dat";
+  c.outlet_level = d;
+  c.obc_det_min = 1e-3;
+  c.damping = true;
+  c.damping_x0 = 0.7;
+  c.damping_x1 = 1.0;
+  c.damping_beta = 50;
+  c.damping_x = false;
+  c.damping_z = true;
+  c.inlet_absorption = true;
+  c.outlet_absorption = true;
+  c.absorption_strip = 0.1;
+  c.absorption_tau = 0.05;
+  c.t_end = t_end;
+  c.dt_out = dt_out;
+  c.threads = 1;
+  c.output_fields = {"x", "z", "vx", "vz", "rho", "p"};
+  const int nx = static_cast<int>(std::lround(g.length / dp));
+  const int nz = static_cast<int>(std::lround(d / dp));
+  std::uint32_t id = 0;
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double z = (j + 0.5) * dp;
+      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+    }
+  for (int k = 0; k < nl; ++k)
+    for (int i = -nb; i < nx + nb; ++i) {
+      const double z = -(k + 0.5) * dp;
+      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z), 0.f,
+                     float(-2.0 * z));
+    }
+  spit(dir / "run.conf", format_run_config(c));
+  write_snapshot((dir / "particles.bin").string(), f.ps, nullptr,
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
+  // inlet: one section, one height; zs = d + a sin(wt), u = U + a sqrt(g/d) sin(wt)
+  const double a = 0.01, om = 2 * M_PI / 1.0, T = 2.0;
+  const int rows = 101;
+  std::ostringstream in;
+  in << "# format = wcf-inlet 1\n# still_water_level = " << d << "\n# n_sections = 1\n"
+     << "# x_sections = " << -0.5 * w << "\n# n_heights = 1\n# heights = " << 0.5 * d
+     << "\n# n_rows = " << rows << "\n# t_end = " << T << "\n# columns = t zs_0 u_0_0\n"
+     << "# units = s m m/s\n";
+  char buf[128];
+  for (int r = 0; r < rows; ++r) {
+    const double t = T * r / (rows - 1);
+    std::snprintf(buf, sizeof buf, "%.9e %.9e %.9e\n", t, d + a * std::sin(om * t),
+                  U + a * std::sqrt(c.gravity / d) * std::sin(om * t));
+    in << buf;
+  }
+  spit(dir / "inlet.dat", in.str());
+  std::ostringstream cur;
+  cur << "# format = wcf-current 1\n# still_water_level = " << d
+      << "\n# kind = uniform\n# n_points = 2\n# columns = z u\n# units = m m/s\n0 " << U << "\n"
+      << d << " " << U << "\n";
+  spit(dir / "current.dat", cur.str());
+  return f;
+}
+
+RunOptions quiet(long long max_steps = -1, bool restart = false) {
+  RunOptions o;
+  o.threads = 1;
+  o.max_steps = max_steps;
+  o.restart = restart;
+  o.progress_s = 0;
+  return o;
+}
+
+std::vector<fs::path> snapshots_of(const fs::path& dir) {
+  std::vector<fs::path> v;
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    if (e.path().filename().string().rfind("snap_", 0) == 0) v.push_back(e.path());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// log.csv rows without the wall-time columns (wall_s, steps_per_s, interactions_per_s).
+std::vector<std::string> csv_rows_without_wall(const fs::path& p) {
+  std::vector<std::string> out;
+  for (const auto& l : lines_of(p)) {
+    std::vector<std::string> cols;
+    std::stringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+    std::string r;
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      if (i < 7 || i > 9) r += cols[i] + ",";
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string step_of(const std::string& row) {
+  const auto a = row.find(','), b = row.find(',', a + 1);
+  return row.substr(a + 1, b - a - 1);
+}
+
+// Run the engine executable in a child with a file size limit (SIGXFSZ ignored, as the engine
+// also does): returns the exit status, stderr in `err`.
+int run_with_file_size_limit(const fs::path& dir, rlim_t bytes, std::string& err) {
+  const fs::path err_file = dir / "stderr.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    struct rlimit rl{bytes, bytes};
+    setrlimit(RLIMIT_FSIZE, &rl);
+    signal(SIGXFSZ, SIG_IGN);
+    if (!freopen(err_file.c_str(), "w", stderr)) _exit(99);
+    execl(WCF_ENGINE_EXE, WCF_ENGINE_EXE, dir.c_str(), "--threads", "1", "--progress", "0",
+          static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  err = slurp(err_file);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST(Checkpoint, RoundTripAndCorruption) {
+  const fs::path dir = fresh_dir("ckpt");
+  const std::string path = (dir / "checkpoint.bin").string();
+  Checkpoint ck;
+  ck.case_hash = 0x0123456789abcdefull;
+  ck.backend = "cpu";
+  ck.threads = 3;
+  SolverState& s = ck.solver;
+  s.active = random_set(37, 1, false);
+  s.inactive = random_set(5, 2, true);
+  s.t = 1.2345678901234567;
+  s.step = 4242;
+  s.created = 17;
+  s.removed = 9;
+  s.next_id = 99999;
+  for (int k = 0; k < 2; ++k) {
+    s.counters.mass_in[k] = 1.5 + k;
+    s.counters.mass_out[k] = 2.25 + k;
+    s.counters.eta_raw[k] = -0.001 * (k + 1);
+    s.counters.eta_filtered[k] = 0.0007 * (k + 1);
+    s.counters.du[k] = 0.003 / 7.0 * (k + 1);
+    s.absorb_h0[k] = 0.3 + 1e-9 * k;
+    s.absorb_target0[k] = -1e-4 * k;
+  }
+  s.last_dt = 6.1e-4;
+  ck.driver.next_output = 13;
+  ck.driver.n_snapshots = 12;
+  ck.driver.interactions = 123456789012ull;
+  ck.driver.last_row_step = 4240;
+  ck.driver.last_dt = 6.2e-4;
+  ck.driver.wall_s = 12.5;
+  ck.driver.logs = {4321, 1234};
+  ck.driver.restarts = 2;
+  write_checkpoint(path, ck);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+
+  const Checkpoint r = read_checkpoint(path);
+  EXPECT_EQ(r.case_hash, ck.case_hash);
+  EXPECT_EQ(r.backend, "cpu");
+  EXPECT_EQ(r.threads, 3);
+  expect_same(r.solver.active, s.active);
+  expect_same(r.solver.inactive, s.inactive);
+  EXPECT_EQ(r.solver.t, s.t);
+  EXPECT_EQ(r.solver.step, s.step);
+  EXPECT_EQ(r.solver.created, s.created);
+  EXPECT_EQ(r.solver.removed, s.removed);
+  EXPECT_EQ(r.solver.next_id, s.next_id);
+  EXPECT_EQ(r.solver.last_dt, s.last_dt);
+  EXPECT_EQ(r.solver.counters.n_inactive, 5u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(r.solver.counters.mass_in[k], s.counters.mass_in[k]);
+    EXPECT_EQ(r.solver.counters.mass_out[k], s.counters.mass_out[k]);
+    EXPECT_EQ(r.solver.counters.eta_raw[k], s.counters.eta_raw[k]);
+    EXPECT_EQ(r.solver.counters.eta_filtered[k], s.counters.eta_filtered[k]);
+    EXPECT_EQ(r.solver.counters.du[k], s.counters.du[k]);
+    EXPECT_EQ(r.solver.absorb_h0[k], s.absorb_h0[k]);
+    EXPECT_EQ(r.solver.absorb_target0[k], s.absorb_target0[k]);
+  }
+  EXPECT_EQ(r.driver.next_output, 13u);
+  EXPECT_EQ(r.driver.n_snapshots, 12u);
+  EXPECT_EQ(r.driver.interactions, 123456789012ull);
+  EXPECT_EQ(r.driver.last_row_step, 4240u);
+  EXPECT_EQ(r.driver.last_dt, 6.2e-4);
+  EXPECT_EQ(r.driver.wall_s, 12.5);
+  EXPECT_EQ(r.driver.logs.run_log, 4321u);
+  EXPECT_EQ(r.driver.logs.log_csv, 1234u);
+  EXPECT_EQ(r.driver.restarts, 2u);
+
+  const std::string good = slurp(path);
+  auto error_of = [&](const std::string& bytes) -> std::string {
+    spit(path, bytes);
+    try {
+      read_checkpoint(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string bad = good;
+  bad[400] ^= 0x10;  // one bit of the particle data
+  EXPECT_NE(error_of(bad).find("checksum"), std::string::npos) << error_of(bad);
+  EXPECT_NE(error_of(good.substr(0, good.size() - 16)).find("truncated"), std::string::npos);
+  bad = good;
+  bad[2] = 'X';
+  EXPECT_NE(error_of(bad).find("magic"), std::string::npos);
+  bad = good;
+  bad[8] = 7;
+  EXPECT_NE(error_of(bad).find("version 7"), std::string::npos) << error_of(bad);
+  EXPECT_EQ(error_of(good), "");
+  fs::remove(path);
+  try {
+    read_checkpoint(path);
+    ADD_FAILURE() << "an absent checkpoint was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+// Uninterrupted run A; run B stopped at step 150 (between outputs), restarted and stopped at
+// step 420, then restarted from the step-150 checkpoint again (as after a kill that left
+// snapshots and log rows newer than its checkpoint) up to t_end.
+TEST(Restart, FlumeWithOpenBoundariesIsBitIdentical) {
+  const fs::path a = fresh_dir("flume_a"), b = fresh_dir("flume_b");
+  make_flume_case(a, 0.3, 0.05);
+  make_flume_case(b, 0.3, 0.05);
+  std::ostringstream ea, eb1, eb2, eb3;
+  ASSERT_EQ(run_case(a.string(), quiet(), ea), kExitOk) << ea.str();
+  ASSERT_EQ(run_case(b.string(), quiet(150), eb1), kExitOk) << eb1.str();
+  const std::string ck150 = slurp(b / "out" / "checkpoint.bin");
+  ASSERT_EQ(run_case(b.string(), quiet(420, true), eb2), kExitOk) << eb2.str();
+  ASSERT_GE(snapshots_of(b).size(), 5u);  // got past a few outputs after the first restart
+  spit(b / "out" / "checkpoint.bin", ck150);
+  ASSERT_EQ(run_case(b.string(), quiet(-1, true), eb3), kExitOk) << eb3.str();
+
+  // the run did exercise the open boundaries
+  const auto csv_a = csv_rows_without_wall(a / "out" / "log.csv");
+  ASSERT_GE(csv_a.size(), 8u);
+  const std::string last = lines_of(a / "out" / "log.csv").back();
+  EXPECT_EQ(last.rfind("0.3,", 0), 0u) << last;
+
+  const auto sa = snapshots_of(a), sb = snapshots_of(b);
+  ASSERT_EQ(sa.size(), 7u);  // t = 0, 0.05, ..., 0.3
+  ASSERT_EQ(sb.size(), sa.size());
+  for (std::size_t k = 0; k < sa.size(); ++k) {
+    EXPECT_EQ(sa[k].filename(), sb[k].filename());
+    EXPECT_TRUE(slurp(sa[k]) == slurp(sb[k])) << sb[k] << " differs from the uninterrupted run";
+  }
+  const Snapshot fin = read_snapshot(sa.back().string());
+  EXPECT_GT(fin.particles.count_by_type()[kInlet], 0u);
+  const Checkpoint cka = read_checkpoint((a / "out" / "checkpoint.bin").string());
+  const Checkpoint ckb = read_checkpoint((b / "out" / "checkpoint.bin").string());
+  EXPECT_GT(cka.solver.created, 0u);
+  EXPECT_GT(cka.solver.removed + cka.solver.counters.mass_out[1], 0.0);
+  EXPECT_GT(cka.solver.inactive.size(), 0u);
+  EXPECT_NE(cka.solver.counters.eta_filtered[0], 0.0);
+  expect_same(cka.solver.active, ckb.solver.active);
+  expect_same(cka.solver.inactive, ckb.solver.inactive);
+  EXPECT_EQ(cka.solver.counters.eta_filtered[1], ckb.solver.counters.eta_filtered[1]);
+  EXPECT_EQ(ckb.driver.restarts, 1u);  // the second restart continued the step-150 checkpoint
+
+  // log.csv: the rows of A, in order, plus the row B1 wrote when it stopped at step 150; the
+  // rows B2 wrote after step 150 were dropped by the second restart: no step twice
+  const auto csv_b = csv_rows_without_wall(b / "out" / "log.csv");
+  std::vector<std::string> expected = csv_a;
+  std::set<std::string> steps;
+  for (const auto& r : csv_b) EXPECT_TRUE(steps.insert(step_of(r)).second) << "row twice: " << r;
+  std::vector<std::string> without_150;
+  for (const auto& r : csv_b)
+    if (step_of(r) != "150") without_150.push_back(r);
+  EXPECT_EQ(without_150, expected);
+  EXPECT_EQ(steps.count("150"), 1u);
+  EXPECT_EQ(steps.count("420"), 0u);
+  const std::string log = slurp(b / "out" / "run.log");
+  EXPECT_NE(log.find("restart 1 of case 'restart_flume'"), std::string::npos);
+  EXPECT_NE(log.find("finished"), std::string::npos);
+  EXPECT_EQ(log.find("step 420 "), std::string::npos) << "rows after the checkpoint were kept";
+}
+
+TEST(Restart, RefusesMissingCorruptOrForeignCheckpoint) {
+  const fs::path dir = fresh_dir("refuse");
+  make_flume_case(dir, 0.02, 0.01);
+  std::ostringstream e1;
+  EXPECT_EQ(run_case(dir.string(), quiet(-1, true), e1), kExitBadInput);
+  EXPECT_NE(e1.str().find("checkpoint.bin: cannot open"), std::string::npos) << e1.str();
+  std::ostringstream e2;
+  ASSERT_EQ(run_case(dir.string(), quiet(5), e2), kExitOk) << e2.str();
+  const fs::path ck = dir / "out" / "checkpoint.bin";
+  const std::string good = slurp(ck);
+  std::string bad = good;
+  bad[bad.size() / 2] ^= 1;
+  spit(ck, bad);
+  std::ostringstream e3;
+  EXPECT_EQ(run_case(dir.string(), quiet(-1, true), e3), kExitBadInput);
+  EXPECT_NE(e3.str().find("checksum"), std::string::npos) << e3.str();
+  spit(ck, good);
+  {  // a different case: run.conf edited (a comment is enough)
+    std::ofstream f(dir / "run.conf", std::ios::app);
+    f << "# edited\n";
+  }
+  std::ostringstream e4;
+  EXPECT_EQ(run_case(dir.string(), quiet(-1, true), e4), kExitBadInput);
+  EXPECT_NE(e4.str().find("different case"), std::string::npos) << e4.str();
+  // log.csv shorter than the checkpoint counted
+  spit(dir / "run.conf", slurp(dir / "run.conf").substr(0, slurp(dir / "run.conf").size() - 9));
+  spit(dir / "out" / "log.csv", "time\n");
+  std::ostringstream e5;
+  EXPECT_EQ(run_case(dir.string(), quiet(-1, true), e5), kExitBadInput);
+  EXPECT_NE(e5.str().find("log.csv: has 5 bytes"), std::string::npos) << e5.str();
+}
+
+TEST(OutputFailure, FileSizeLimitStopsWithPathAndKeepsEarlierFiles) {
+  const fs::path dir = fresh_dir("fsize");
+  make_flume_case(dir, 0.05, 0.01);
+  std::string err;
+  ASSERT_EQ(run_with_file_size_limit(dir, 1 << 30, err), kExitOk) << err;
+  const auto snap_bytes = fs::file_size(dir / "out" / "snap_00000.bin");
+  const auto ck_bytes = fs::file_size(dir / "out" / "checkpoint.bin");
+  ASSERT_GT(ck_bytes, snap_bytes + 4096);
+  // a limit above every snapshot (their particle counts vary by a few) but below the checkpoint
+  const int rc = run_with_file_size_limit(dir, snap_bytes + 2048, err);
+  EXPECT_EQ(rc, kExitOutput) << err;
+  EXPECT_NE(err.find("checkpoint.bin.tmp: write failed"), std::string::npos) << err;
+  EXPECT_NE(err.find("file size limit"), std::string::npos) << err;
+  EXPECT_NE(err.find((dir / "out").string()), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "checkpoint.bin.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "checkpoint.bin"));
+  EXPECT_NO_THROW(read_snapshot((dir / "out" / "snap_00000.bin").string()));
+  EXPECT_NE(slurp(dir / "out" / "run.log").find("file size limit"), std::string::npos);
+}
+
+TEST(OutputFailure, OutputDirectoryThatIsAFile) {
+  const fs::path dir = fresh_dir("outfile");
+  make_flume_case(dir, 0.02, 0.01);
+  spit(dir / "out", "not a directory\n");
+  std::ostringstream err;
+  EXPECT_EQ(run_case(dir.string(), quiet(), err), kExitOutput);
+  EXPECT_NE(err.str().find((dir / "out").string() + ": exists and is not a directory"),
+            std::string::npos)
+      << err.str();
+  EXPECT_EQ(slurp(dir / "out"), "not a directory\n");
+}
