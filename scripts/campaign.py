@@ -10,6 +10,7 @@ Layout of a campaign directory OUT:
   OUT/NAME/.failed         JSON: the step that failed, its exit status and the reason
   OUT/logs/NAME.log        everything the case's steps printed
   OUT/summary.csv, .md     one row per case and RMSE quantity (summary.png: the ratios to the paper)
+  OUT/figures/figNN.png    the paper's Figs. 8-10, 13-23 whose cases were run (postproc figures)
   OUT/slurm/campaign.sbatch, OUT/slurm/jobid   with --slurm
 """
 from __future__ import annotations
@@ -373,7 +374,8 @@ def run_task(out: Path, key: str, env: dict[str, str] | None = None) -> int:
             if not step("plot", [pp, "plot", str(case_dir)]):
                 return fail("plot")
         waves = (doc.get("waves") or {}).get("kind", "none")
-        if waves != "none":
+        current = (doc.get("current") or {}).get("kind", "none")
+        if waves != "none" or current != "none":   # wave cases: RMSE; current-only: mean profiles
             if not step("compare", [pp, "compare", str(case_dir)]):
                 return fail("compare")
         if m.vtk:
@@ -403,19 +405,26 @@ def _failed_path(out: Path, spec: CaseSpec) -> Path:
 # --------------------------------------------------------------------------------------------------
 # progress and ETA
 
-def eta_seconds(pending_weights: Sequence[float | None], running: Sequence[tuple[float | None, float]],
+def eta_seconds(pending_weights: Sequence[float | None],
+                running: Sequence[tuple[float | None, float] | tuple[float | None, float, float | None]],
                 finished: Sequence[tuple[float | None, float]], jobs: int) -> float | None:
     """Remaining wall time: seconds per unit of weight (particles x t_end / dt) measured on the finished
-    cases, times the weight still to run, over the parallel jobs. ``running`` holds (weight, elapsed).
-    An unknown weight counts as the mean known one. None before any case has finished."""
+    cases, times the weight still to run, over the parallel jobs. ``running`` holds (weight, elapsed) or
+    (weight, elapsed, remaining): a running case whose remaining time is known from its engine progress
+    (:func:`case_progress`) counts with that; before any case has finished, the running cases' projected
+    totals (elapsed + remaining) give the rate. An unknown weight counts as the mean known one. None
+    when there is nothing to measure the rate on."""
+    run3 = [(r[0], r[1], r[2] if len(r) > 2 else None) for r in running]
     known = [(w, s) for w, s in finished if w and w > 0 and s > 0]
+    if not known:
+        known = [(w, el + rem) for w, el, rem in run3 if w and w > 0 and rem is not None and el + rem > 0]
     if not known:
         return None
     rate = sum(s for _, s in known) / sum(w for w, _ in known)
-    all_w = [w for w in list(pending_weights) + [w for w, _ in running] + [w for w, _ in finished] if w]
+    all_w = [w for w in list(pending_weights) + [r[0] for r in run3] + [w for w, _ in finished] if w]
     mean_w = sum(all_w) / len(all_w) if all_w else 0.0
     left = sum((w or mean_w) * rate for w in pending_weights)
-    left += sum(max(0.0, (w or mean_w) * rate - el) for w, el in running)
+    left += sum(rem if rem is not None else max(0.0, (w or mean_w) * rate - el) for w, el, rem in run3)
     return left / max(1, jobs)
 
 
@@ -429,17 +438,85 @@ def fmt_s(s: float | None) -> str:
     return f"{s / 3600:.1f} h"
 
 
-def engine_progress(case_dir: Path) -> str:
-    """'t = 1.25 s' from the last line of the engine's out/log.csv, '' when there is none yet."""
+@dataclass(frozen=True)
+class CaseProgress:
+    """A running case's engine progress, from the last complete row of its growing out/log.csv."""
+
+    t: float          # simulated time reached [s]
+    t_end: float      # the case's end time (case.json config.run.t_end) [s]
+    wall_s: float     # engine wall time at that row [s]
+
+    @property
+    def fraction(self) -> float:
+        return min(1.0, max(0.0, self.t / self.t_end)) if self.t_end > 0 else 0.0
+
+    @property
+    def remaining_s(self) -> float | None:
+        """Engine time left at the rate so far (wall_s / t); None before the first step."""
+        if self.t <= 0 or self.wall_s <= 0:
+            return None
+        return max(0.0, self.wall_s * (self.t_end - self.t) / self.t)
+
+
+def _log_row(path: Path) -> dict[str, float] | None:
+    """The last complete row of a log.csv as {column: value} (header from its first line)."""
     try:
-        with open(case_dir / "out" / "log.csv", "rb") as f:
+        with open(path, "rb") as f:
+            header = f.readline().decode(errors="replace").strip().split(",")
             f.seek(0, 2)
-            f.seek(max(0, f.tell() - 512))
-            last = f.read().decode(errors="replace").strip().splitlines()[-1]
-        t = float(last.split(",")[0])
-        return f"t = {t:g} s"
-    except (OSError, IndexError, ValueError):
+            size = f.tell()
+            f.seek(max(0, size - 4096))
+            tail = f.read().decode(errors="replace")
+    except OSError:
+        return None
+    lines = tail.split("\n")[:-1]          # a last line without its newline may be half-written
+    for line in reversed(lines):
+        vals = line.strip().split(",")
+        if len(vals) != len(header) or vals == header:
+            continue
+        try:
+            return {k: float(v) for k, v in zip(header, vals)}
+        except ValueError:
+            continue
+    return None
+
+
+def case_progress(case_dir: Path) -> CaseProgress | None:
+    """Progress of the engine in CASE_DIR from out/log.csv and case.json; None before there is any."""
+    row = _log_row(case_dir / "out" / "log.csv")
+    if row is None or "time" not in row:
+        return None
+    try:
+        doc = json.loads((case_dir / "case.json").read_text(encoding="utf-8"))
+        t_end = float(doc["config"]["run"]["t_end"])
+    except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError):
+        return None
+    return CaseProgress(t=row["time"], t_end=t_end, wall_s=row.get("wall_s", 0.0))
+
+
+def engine_progress(case_dir: Path) -> str:
+    """'t = 12.4/40 s (31%), engine ETA 11.3 min' for a running case, '' before the engine has written."""
+    p = case_progress(case_dir)
+    if p is None:
         return ""
+    return f"t = {p.t:.4g}/{p.t_end:g} s ({100 * p.fraction:.0f}%), engine ETA {fmt_s(p.remaining_s)}"
+
+
+def progress_report(out: Path, running: Sequence[tuple[int, CaseSpec, float]], pending: Sequence[CaseSpec],
+                    finished: Sequence[tuple[float | None, float]], jobs: int, total: int,
+                    now: float) -> list[str]:
+    """The periodic progress lines: one per running case (k, spec, start time) and the campaign's ETA."""
+    lines, run_eta = [], []
+    for k, spec, start in running:
+        el = now - start
+        p = case_progress(out / spec.name)
+        lines.append(f"  [{k}/{total}] {spec.name} running {fmt_s(el)}"
+                     + (f": {engine_progress(out / spec.name)}" if p else ""))
+        run_eta.append((spec.weight, el, p.remaining_s if p else None))
+    eta = eta_seconds([s.weight for s in pending], run_eta, finished, jobs)
+    lines.append(f"  campaign: {total - len(pending) - len(running)} of {total} finished, {len(running)} running, "
+                 f"{len(pending)} waiting; ETA {fmt_s(eta)}")
+    return lines
 
 
 # --------------------------------------------------------------------------------------------------
@@ -499,7 +576,9 @@ def run_local(out: Path, m: Manifest, jobs: int, gpus: Sequence[Gpu], progress_e
                 free.append(r.slot)
                 free.sort()
                 el = time.time() - r.start
-                now_running = [(x.spec.weight, time.time() - x.start) for _, x in running.values()]
+                now_running = [(x.spec.weight, time.time() - x.start,
+                                getattr(case_progress(out / x.spec.name), "remaining_s", None))
+                               for _, x in running.values()]
                 if rc == 0 and (out / r.spec.name / ".done").exists():
                     finished.append((r.spec.weight, el))
                     eta = eta_seconds([s.weight for _, s in todo], now_running, finished, jobs)
@@ -518,9 +597,9 @@ def run_local(out: Path, m: Manifest, jobs: int, gpus: Sequence[Gpu], progress_e
                           f"log {out / 'logs' / (r.spec.name + '.log')}; ETA {fmt_s(eta)}", flush=True)
             if progress_every > 0 and running and time.time() - last_report >= progress_every:
                 last_report = time.time()
-                for k, r in running.values():
-                    print(f"  [{k}/{total}] {r.spec.name} running {time.time() - r.start:.0f} s "
-                          f"{engine_progress(out / r.spec.name)}".rstrip(), flush=True)
+                lines = progress_report(out, [(k, r.spec, r.start) for k, r in running.values()],
+                                        [s for _, s in todo], finished, jobs, total, time.time())
+                print("\n".join(lines), flush=True)
     except KeyboardInterrupt:
         for _, r in running.values():
             r.proc.send_signal(signal.SIGTERM)
@@ -676,7 +755,8 @@ def write_summary(out: Path, m: Manifest) -> list[dict]:
     n_done = sum(1 for s in m.cases if is_done(out / s.name, s))
     md = [f"# Campaign summary: {out}", "",
           f"{n_done} of {len(m.cases)} cases done; backend requested: {m.backend}; RMSE by Eqs. 33-35 "
-          "(postproc compare); ratio = this code / paper. Current-only cases have no RMSE yet.", "",
+          "(postproc compare); ratio = this code / paper; current_err (current-only cases) = max over heights of "
+          "|mean u - U_c| / |U_s|. The paper's figures: figures/.", "",
           "| case | quantity | this code | paper | ratio | status | wall time [s] | particles | backend | card |",
           "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -686,6 +766,30 @@ def write_summary(out: Path, m: Manifest) -> list[dict]:
     (out / "summary.md").write_text("\n".join(md) + "\n", encoding="utf-8")
     plot_summary(out / "summary.png", rows)
     return rows
+
+
+def make_figures(out: Path, m: Manifest) -> bool:
+    """The paper's figures from the cases' compare CSVs: ``postproc figures OUT --out OUT/figures``
+    (output in OUT/logs/figures.log; docs/postproc.md "Figures"). Prints which were made; False when
+    the command failed."""
+    pp = Path(m.bin_dir) / "postproc"
+    log = out / "logs" / "figures.log"
+    log.parent.mkdir(parents=True, exist_ok=True)
+    argv = [str(pp), "figures", str(out), "--out", str(out / "figures")]
+    try:
+        r = subprocess.run(argv, capture_output=True, text=True, timeout=3600)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        log.write_text(f"== {shlex.join(argv)}\n{e}\n", encoding="utf-8")
+        print(f"campaign: error: figures: cannot run {pp}: {e}", file=sys.stderr)
+        return False
+    log.write_text(f"== {shlex.join(argv)}\n{r.stdout}{r.stderr}== exit {r.returncode}\n", encoding="utf-8")
+    if r.returncode != 0:
+        print(f"campaign: error: figures failed (exit {r.returncode}): {last_lines(log, 3)}", file=sys.stderr)
+        return False
+    made = [l.split(":", 1)[0] for l in r.stdout.splitlines() if ": wrote " in l]
+    print(f"campaign: figures {', '.join(made) if made else '(none: no paper case has its data)'} "
+          f"in {out / 'figures'}; skipped ones and why: {log}", flush=True)
+    return True
 
 
 def plot_summary(path: Path, rows: Sequence[dict]) -> bool:
@@ -722,7 +826,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="campaign",
         description="Run the paper's cases (cases/paper/*.xml) end to end: gencase -> engine -> postproc "
-                    "gauges/plot/compare/vtk -> OUT/summary.csv and .md. Resumable: a case with OUT/NAME/.done "
+                    "gauges/plot/compare/vtk -> OUT/summary.csv and .md, OUT/figures/figNN.png. Resumable: a case with OUT/NAME/.done "
                     "is skipped; a failed case gets OUT/NAME/.failed and the others go on. See docs/campaign.md.",
         epilog="Internal: 'campaign task OUT NAME|INDEX' runs one case of OUT/campaign.json (what each local "
                "worker and each Slurm array task runs); 'campaign summary OUT' rebuilds the summary.\n"
@@ -745,7 +849,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                "CPU; SLURM_CPUS_PER_TASK under Slurm)")
     p.add_argument("--no-vtk", action="store_true", help="skip the ParaView VTK series (postproc vtk)")
     p.add_argument("--progress-every", type=float, default=60.0, metavar="S",
-                   help="print the running cases' simulated time every S seconds (0: never; default 60)")
+                   help="every S seconds print each running case's simulated time / t_end, %% and engine "
+                        "ETA (from its out/log.csv) and the campaign's ETA (0: never; default 60)")
     p.add_argument("--dry-run", action="store_true",
                    help="write the manifest (and with --slurm the sbatch script), print the plan, run nothing")
     s = p.add_argument_group("Slurm (defaults from WCF_SLURM_PARTITION, WCF_SLURM_TIME, WCF_SLURM_GRES_GPU=1, "
@@ -821,10 +926,11 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     t0 = time.time()
     failed = run_local(out, m, jobs, gpus if backend == "cuda" else [], args.progress_every)
     write_summary(out, m)
+    figures_ok = make_figures(out, m)
     print(f"campaign: finished in {time.time() - t0:.1f} s: {len(m.cases) - len(failed)} done, "
           f"{len(failed)} failed{' (' + ', '.join(failed) + ')' if failed else ''}; summary {out / 'summary.md'}")
     print((out / "summary.md").read_text(encoding="utf-8"))
-    return 1 if failed else 0
+    return 1 if failed or not figures_ok else 0
 
 
 def slurm_campaign(args: argparse.Namespace, out: Path, m: Manifest) -> int:
@@ -857,11 +963,12 @@ def slurm_campaign(args: argparse.Namespace, out: Path, m: Manifest) -> int:
         write_summary(out, m)
         return 1
     rows = write_summary(out, m)
+    figures_ok = make_figures(out, m)
     bad = sorted({r["case"] for r in rows if r["status"] != "done"})
     print(f"campaign: job {job} finished after {time.time() - t0:.1f} s: {len(m.cases) - len(bad)} done, "
           f"{len(bad)} not done{' (' + ', '.join(bad) + ')' if bad else ''}; summary {out / 'summary.md'}")
     print((out / "summary.md").read_text(encoding="utf-8"))
-    return 1 if bad else 0
+    return 1 if bad or not figures_ok else 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -879,8 +986,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             out = Path(argv[1]).resolve()
             m = Manifest.load(out)
             rows = write_summary(out, m)
+            figures_ok = make_figures(out, m)
             print((out / "summary.md").read_text(encoding="utf-8"))
-            return 0 if all(r["status"] == "done" for r in rows) else 1
+            return 0 if figures_ok and all(r["status"] == "done" for r in rows) else 1
         return cmd_campaign(build_parser().parse_args(argv))
     except CampaignError as e:
         print(f"campaign: error: {e}", file=sys.stderr)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
+from .gauges import CALIBRATED_FRACTION
 from .runconf import EosParams, KernelParams, RunConfError, read_run_conf
 from .snapshot import SnapshotError, list_snapshots, read_snapshot
 
@@ -116,37 +117,105 @@ def paper_values(case_name: str, table: Path = PAPER_RMSE) -> dict[str, float]:
     return {k: float(v) for k, v in row.iloc[0].items() if k != "test" and pd.notna(v)}
 
 
-def cmd_compare(args: argparse.Namespace) -> int:
+def _write_csv(df, path: Path) -> None:
+    df.to_csv(path, index=False, float_format="%.9g")
+
+
+def _compare_meta(doc: dict, protocol, params: KernelParams, extra: dict, m) -> dict:
+    """compare/meta.json: how the data of the CSVs were measured (printed under every figure)."""
+    from dataclasses import asdict
+
+    return {"case_name": doc.get("case_name"), "dp": params.dp, "h": params.h,
+            "depth": float(doc["flume"]["depth"]), "protocol": asdict(protocol),
+            "eta_method": (f"kernel mass sum < {m.fraction} rho0 up a vertical line, steps "
+                           f"{m.dz_over_dp} dp (docs/postproc.md)"),
+            "velocity_method": "first-order corrected kernel interpolation (Shepard fallback)",
+            "surface_method": asdict(m),
+            "current": doc.get("current"), "waves_kind": (doc.get("waves") or {}).get("kind", "none"),
+            **extra}
+
+
+def _rmse_outputs(out: Path, name: str, values: dict[str, float], title: str, where: str) -> None:
     import pandas as pd
 
-    from .compare import case_document, compare_case
-
-    case_dir = Path(args.case_dir)
-    _case_snapshots(case_dir)
-    res = compare_case(case_dir)
-    out = Path(args.out) if args.out else case_dir / "compare"
-    out.mkdir(parents=True, exist_ok=True)
-    res["eta_series"].to_csv(out / "eta_series.csv", index=False, float_format="%.9g")
-    for comp in ("u", "w"):
-        if f"{comp}_profile" in res:
-            res[f"{comp}_profile"].to_csv(out / f"{comp}_profile.csv", index=False, float_format="%.9g")
-    name = case_document(case_dir).get("case_name", case_dir.name)
     paper = paper_values(name)
-    rows = [{"quantity": q, "this_code": res[q], "paper": paper.get(q, float("nan"))}
-            for q in ("rmse_eta", "rmse_vx", "rmse_vz") if q in res]
-    table = pd.DataFrame(rows)
+    rows = [{"quantity": q, "this_code": v, "paper": paper.get(q, float("nan"))} for q, v in values.items()]
+    table = pd.DataFrame(rows, columns=["quantity", "this_code", "paper"])
     table["ratio"] = table["this_code"] / table["paper"]
     table.to_csv(out / "rmse.csv", index=False, float_format="%.5g")
-    p = res["protocol"]
-    md = [f"# {name}: RMSE against linear theory (Eqs. 33-35)", "",
-          f"eta at x = {p.eta_x} m over [{p.eta_window[0]}, {p.eta_window[1]}] s"
-          + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
-             if p.profile_x is not None else ""), "",
+    md = [f"# {name}: {title}", "", where, "",
           "| quantity | this code | paper | ratio |", "|---|---|---|---|"]
     md += [f"| {r.quantity} | {r.this_code:.4f} | {r.paper:.3f} | {r.ratio:.2f} |" for r in table.itertuples()]
     (out / "rmse.md").write_text("\n".join(md) + "\n", encoding="utf-8")
     print("\n".join(md))
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import case_document, compare_case, compare_current_case
+    from .gauges import SurfaceMethod
+
+    method = SurfaceMethod(fraction=args.fraction)
+    case_dir = Path(args.case_dir)
+    _case_snapshots(case_dir)
+    doc = case_document(case_dir)
+    name = doc.get("case_name", case_dir.name)
+    params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
+    out = Path(args.out) if args.out else case_dir / "compare"
+    waves = (doc.get("waves") or {}).get("kind", "none")
+    if waves == "none":
+        if (doc.get("current") or {}).get("kind", "none") == "none":
+            raise CliError(f"{case_dir}: case {name!r} has neither waves nor a current to compare")
+        res = compare_current_case(case_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        for key in ("current_profile", "current_windows", "current_sections"):
+            _write_csv(res[key], out / f"{key}.csv")
+        p = res["protocol"]
+        (out / "meta.json").write_text(json.dumps(_compare_meta(doc, p, params, {}, method), indent=1) + "\n",
+                                       encoding="utf-8")
+        _rmse_outputs(out, name, {"current_err": res["current_err"]},
+                      "mean current against its target profile",
+                      f"current_err = max over heights 0.05 d..0.95 d of |mean u - U_c| / |U_s|, "
+                      f"x = {p.x_mid} m, t in [{p.window[0]}, {p.window[1]}] s")
+        print(f"wrote {out}")
+        return 0
+    res = compare_case(case_dir, method=method)
+    out.mkdir(parents=True, exist_ok=True)
+    for key in ("eta_series", "vel_series", "eta_profile", "inlet_profile"):
+        if key in res:
+            _write_csv(res[key], out / f"{key}.csv")
+    for comp in ("u", "w"):
+        if f"{comp}_profile" in res:
+            _write_csv(res[f"{comp}_profile"], out / f"{comp}_profile.csv")
+    p = res["protocol"]
+    extra = {"inlet_x": res.get("inlet_x"),
+             "eta_profile_time": res["eta_profile"].attrs.get("time") if "eta_profile" in res else None,
+             "u_profile_time": res["u_profile"].attrs.get("time") if "u_profile" in res else None,
+             "w_profile_time": res["w_profile"].attrs.get("time") if "w_profile" in res else None}
+    (out / "meta.json").write_text(json.dumps(_compare_meta(doc, p, params, extra, method), indent=1) + "\n",
+                                   encoding="utf-8")
+    where = (f"eta at x = {p.eta_x} m over [{p.eta_window[0]}, {p.eta_window[1]}] s"
+             + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
+                if p.profile_x is not None else ""))
+    _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz") if q in res},
+                  "RMSE against linear theory (Eqs. 33-35)", where)
     print(f"wrote {out}")
+    return 0
+
+
+def cmd_figures(args: argparse.Namespace) -> int:
+    from .figures import make_figures
+
+    results = Path(args.results_dir)
+    out = Path(args.out) if args.out else results / "figures"
+    only = [f.strip() for f in args.only.split(",") if f.strip()] if args.only else None
+    res = make_figures(results, out, only)
+    for r in res:
+        if r.path is not None:
+            print(f"{r.name}: wrote {r.path}" + (f" ({r.note})" if r.note else ""))
+        else:
+            print(f"{r.name}: skipped: {r.note}")
+    made = sum(r.path is not None for r in res)
+    print(f"{made} of {len(res)} figures made in {out}")
     return 0
 
 
@@ -163,7 +232,8 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="postproc", description=(
-        "Post-processing of flume runs: VTK export, numerical gauges, plots. "
+        "Post-processing of flume runs: VTK export, numerical gauges, plots, comparison with theory, "
+        "the paper's figures. "
         "See docs/postproc.md."))
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -190,8 +260,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--vel", metavar="X,Z", type=_parse_vel, nargs="+", action="extend",
                    help="velocity gauge(s) at (x, z) [m], z from the bed")
     g.add_argument("--out", metavar="FILE.csv", help="output CSV (default CASE_DIR/gauges.csv)")
-    g.add_argument("--fraction", type=float, default=0.5,
-                   help="surface where the kernel mass sum falls below FRACTION*rho0 (default 0.5)")
+    g.add_argument("--fraction", type=float, default=CALIBRATED_FRACTION,
+                   help="surface where the kernel mass sum falls below FRACTION*rho0 (default "
+                        f"{CALIBRATED_FRACTION}: unbiased on the engine's settled still water; 0.5 is "
+                        "exact on a perfect lattice; docs/postproc.md)")
     g.add_argument("--dz-over-dp", type=float, default=0.125,
                    help="step up the vertical line, in units of dp (default 0.125)")
     g.set_defaults(func=cmd_gauges)
@@ -203,15 +275,32 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--out", metavar="FILE.png", help="output image (default: the CSV name with .png)")
     pl.set_defaults(func=cmd_plot)
 
-    c = sub.add_parser("compare", help="RMSE of a wave case against theory (paper Eqs. 33-35)",
+    c = sub.add_parser("compare", help="a wave or current case against theory (paper Eqs. 33-35) -> CSVs",
                        description="Compare a wave case with the linear theory it was generated from: "
-                                   "eta time series at the paper's gauge and window, u and w profiles "
-                                   "at the focal point (focused groups), RMSE by Eqs. 33-35, beside "
-                                   "the paper's published values when the case is one of its tests. "
-                                   "Writes CSVs and rmse.md to OUT (default CASE_DIR/compare).")
+                                   "eta and velocity time series at the paper's gauges and window, the "
+                                   "surface profile at t_f, u and w profiles at the focal point and u(z) "
+                                   "at the inlet (focused groups), RMSE by Eqs. 33-35, beside the "
+                                   "paper's published values when the case is one of its tests. A "
+                                   "current-only case: mean current profiles with standard deviation "
+                                   "(whole run, quarters, five sections) against the target. Writes CSVs, "
+                                   "meta.json, rmse.csv and rmse.md to OUT (default CASE_DIR/compare).")
     c.add_argument("case_dir", metavar="CASE_DIR")
     c.add_argument("--out", metavar="DIR", help="output directory (default CASE_DIR/compare)")
+    c.add_argument("--fraction", type=float, default=CALIBRATED_FRACTION,
+                   help=f"surface-gauge threshold fraction (default {CALIBRATED_FRACTION}, calibrated on "
+                        "the engine's still water; 0.5 for a perfect particle lattice)")
     c.set_defaults(func=cmd_compare)
+
+    f = sub.add_parser("figures", help="the paper's Figs. 8-10 and 13-23 from compare CSVs -> PNG",
+                       description="Draw every paper figure (Figs. 8-10, 13-23) whose data exist under "
+                                   "RESULTS_DIR (a campaign directory: RESULTS_DIR/testNN_*/compare/*.csv, "
+                                   "as written by 'postproc compare'; campaigns at several dp one level "
+                                   "deeper for Fig. 16) into OUT/figNN.png, and list the figures skipped "
+                                   "and why. Measured against theory, with the paper's RMSE in the titles.")
+    f.add_argument("results_dir", metavar="RESULTS_DIR")
+    f.add_argument("--out", metavar="DIR", help="output directory (default RESULTS_DIR/figures)")
+    f.add_argument("--only", metavar="LIST", help="comma-separated figures, e.g. fig15 or fig08,fig10")
+    f.set_defaults(func=cmd_figures)
 
     i = sub.add_parser("info", help="print the header and field ranges of a snapshot file",
                        description="Validate a WCFSNAP file and print its header and field ranges.")

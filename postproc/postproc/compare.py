@@ -18,6 +18,18 @@ Profile heights (the paper leaves them open): 40 points evenly from dp above the
 theory's instantaneous surface d + eta(x, t). The RMSE of a profile is normalised by the maximum of
 |theory| at those heights over every snapshot time of the run (the paper's "over all time").
 Mean-current error: max over heights 0.05 d .. 0.95 d of |mean u - U_c| / |U_s|.
+
+Besides the RMSE, :func:`compare_case` returns every data set the paper's figures draw (written as CSV
+by ``postproc compare``, drawn by :mod:`postproc.figures`, docs/postproc.md "Figures"):
+- the velocity time series at the velocity gauge VG (x = eta_x, z/d = -0.5 for the regular wave, -1/3
+  otherwise: Figs. 8-10 (c, d));
+- the surface profile eta(x) at t_f from x_inlet + 0.2 m to the end of the measured region less 0.2 m
+  (the paper's 0.2-10.8 m, Figs. 10, 18-23 (b));
+- the inlet's u(z) at t = 0 and t_f - 1.75 s (the paper's 14.25 s, Fig. 17), measured on the fluid
+  2h downstream of the inlet interface (full kernel support, no buffer particle in it).
+For a current-only case :func:`compare_current_case` gives the mean current profile with its standard
+deviation over the whole run at mid-domain (Figs. 13, 16), over the run's four quarters (Fig. 14), and
+at five sections x_inlet + 0.2 m, 3/11, 1/2, 8/11 of the region, its end less 0.2 m (Fig. 15).
 """
 from __future__ import annotations
 
@@ -28,7 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .gauges import SurfaceMethod, surface_profile, velocity_at_points
+from .gauges import FluidCloud, SurfaceMethod, surface_profile, velocity_at_points
 from .reference import CaseReference, load_reference
 from .rmse import rmse_eta, rmse_profile
 from .runconf import KernelParams, read_run_conf
@@ -46,6 +58,20 @@ class Protocol:
     profile_x: float | None = None
     u_time: float | None = None
     w_time: float | None = None
+    vg_z: float | None = None            # velocity gauge height (engine frame) at x = eta_x
+    eta_profile_time: float | None = None
+    eta_profile_range: tuple[float, float] | None = None
+    inlet_times: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class CurrentProtocol:
+    """Where and when a current-only case is compared with its target profile (paper Section 4.4)."""
+
+    x_mid: float
+    window: tuple[float, float]
+    windows: tuple[tuple[float, float], ...]
+    sections: tuple[float, ...]
 
 
 def case_document(case_dir: Path) -> dict:
@@ -59,19 +85,39 @@ def mid_domain(doc: dict) -> float:
     return 0.5 * (flume.get("x_inlet", 0.0) + end)
 
 
+def measured_region(doc: dict) -> tuple[float, float]:
+    """(start, end) of the flume before its damping zone (the paper's 0-11 m or 0-12 m)."""
+    flume = doc["flume"]
+    end = flume["damping"]["x0"] if flume.get("damping") else flume["length"]
+    return float(flume.get("x_inlet", 0.0)), float(end)
+
+
 def paper_protocol(doc: dict) -> Protocol:
     """The paper's measurement protocol for the case's kind of sea (see the module docstring)."""
     waves, t_end = doc["waves"], float(doc["config"]["run"]["t_end"])
+    depth = float(doc["flume"]["depth"])
     kind = waves["kind"]
+    x0, x1 = measured_region(doc)
     if kind == "focused":
         tf, tp, xf = waves["t_focus"], waves["tp"], waves["x_focus"]
         return Protocol(eta_x=xf, eta_window=(tf - 2 * tp, tf + 2 * tp), profile_x=xf,
-                        u_time=tf, w_time=tf - 0.5)
+                        u_time=tf, w_time=tf - 0.5, vg_z=depth * (1 - 1 / 3), eta_profile_time=tf,
+                        eta_profile_range=(x0 + 0.2, x1 - 0.2), inlet_times=(0.0, tf - 1.75))
     if kind == "regular":
-        return Protocol(eta_x=mid_domain(doc), eta_window=(0.5 * t_end, t_end))
+        return Protocol(eta_x=mid_domain(doc), eta_window=(0.5 * t_end, t_end), vg_z=0.5 * depth)
     if kind == "irregular":
-        return Protocol(eta_x=mid_domain(doc), eta_window=(0.25 * t_end, t_end))
+        return Protocol(eta_x=mid_domain(doc), eta_window=(0.25 * t_end, t_end), vg_z=depth * (1 - 1 / 3))
     raise ValueError(f"case {doc.get('case_name')!r} has no waves to compare with theory")
+
+
+def current_protocol(doc: dict) -> CurrentProtocol:
+    """Paper Section 4.4: the whole run at mid-domain, its four quarters, five sections along the flume."""
+    t_end = float(doc["config"]["run"]["t_end"])
+    x0, x1 = measured_region(doc)
+    span = x1 - x0
+    quarters = tuple((t_end * k / 4, t_end * (k + 1) / 4) for k in range(4))
+    sections = (x0 + 0.2, x0 + span * 3 / 11, x0 + span / 2, x0 + span * 8 / 11, x1 - 0.2)
+    return CurrentProtocol(x_mid=mid_domain(doc), window=(0.0, t_end), windows=quarters, sections=sections)
 
 
 def _snapshots(case_dir: Path) -> list[Path]:
@@ -84,13 +130,57 @@ def _snapshots(case_dir: Path) -> list[Path]:
 def eta_series(case_dir: Path, ref: CaseReference, x: float, params: KernelParams,
                method: SurfaceMethod = SurfaceMethod()) -> pd.DataFrame:
     """Measured and theoretical eta at x for every snapshot: columns time, eta, eta_theory."""
-    rows = []
+    return gauge_series(case_dir, ref, x, None, params, method)[0]
+
+
+def gauge_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | None, params: KernelParams,
+                 method: SurfaceMethod = SurfaceMethod()) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """One pass over the snapshots: eta at x (time, eta, eta_theory) and, with vg_z, the velocity gauge
+    at (x, vg_z) (time, u, u_theory, w, w_theory; first-order corrected interpolation)."""
+    rows, vel = [], []
     for path in _snapshots(case_dir):
         s = read_snapshot(path)
-        rows.append((s.time, float(surface_profile(s, [x], params, method)[0])))
+        cloud = FluidCloud.from_snapshot(s, params)
+        rows.append((s.time, float(surface_profile(cloud, [x], params, method)[0])))
+        if vg_z is not None:
+            u, w = velocity_at_points(cloud, np.array([[x, vg_z]]), params)
+            vel.append((s.time, float(u[0]), float(w[0])))
     df = pd.DataFrame(rows, columns=["time", "eta"])
     df["eta_theory"] = ref.eta(x, df["time"].to_numpy())
+    if vg_z is None:
+        return df, None
+    v = pd.DataFrame(vel, columns=["time", "u", "w"])
+    t = v["time"].to_numpy()
+    v.insert(2, "u_theory", ref.u(x, vg_z, t))
+    v["w_theory"] = ref.w(x, vg_z, t)
+    v.attrs.update(x=x, z=vg_z)
+    return df, v
+
+
+def eta_profile_vs_theory(case_dir: Path, ref: CaseReference, x0: float, x1: float, t: float,
+                          params: KernelParams, method: SurfaceMethod = SurfaceMethod(),
+                          n: int = 200) -> pd.DataFrame:
+    """Surface profile eta(x) at the snapshot nearest t beside theory: columns x, eta, eta_theory."""
+    snap = read_snapshot(nearest_snapshot(case_dir, t))
+    xs = np.linspace(x0, x1, n)
+    df = pd.DataFrame({"x": xs, "eta": surface_profile(snap, xs, params, method),
+                       "eta_theory": ref.eta(xs, snap.time)})
+    df.attrs["time"] = snap.time
     return df
+
+
+def inlet_profiles(case_dir: Path, ref: CaseReference, x: float, times: tuple[float, ...],
+                   params: KernelParams) -> pd.DataFrame:
+    """Measured and theoretical u(z) at x for the snapshots nearest each time (long format: time,
+    z, u, u_theory; ``time`` is the snapshot's)."""
+    parts = []
+    for t in times:
+        snap = read_snapshot(nearest_snapshot(case_dir, t))
+        zs = profile_heights(ref, x, snap.time, params)
+        u, _ = velocity_at_points(snap, np.column_stack([np.full_like(zs, x), zs]), params)
+        parts.append(pd.DataFrame({"time": snap.time, "z": zs, "u": u,
+                                   "u_theory": ref.u(x, zs, snap.time)}))
+    return pd.concat(parts, ignore_index=True)
 
 
 def window(df: pd.DataFrame, t0: float, t1: float) -> pd.DataFrame:
@@ -130,22 +220,71 @@ def velocity_profile_vs_theory(case_dir: Path, ref: CaseReference, x: float, t: 
     return df, float(np.abs(all_t).max())
 
 
+def current_heights(ref: CaseReference, n: int = 20) -> np.ndarray:
+    """Heights of a mean-current profile: n points 0.05 d .. 0.95 d (engine frame)."""
+    return np.linspace(0.05 * ref.depth, 0.95 * ref.depth, n)
+
+
+def sample_u(case_dir: Path, xs: tuple[float, ...], zs: np.ndarray, t0: float, t1: float,
+             params: KernelParams) -> tuple[np.ndarray, np.ndarray]:
+    """u at every (x, z) for the snapshots in [t0, t1]: (times (T,), u (T, len(xs), len(zs)))."""
+    pts = np.array([(x, z) for x in xs for z in zs])
+    times, samples = [], []
+    for path in _snapshots(case_dir):
+        s = read_snapshot(path)
+        if t0 - 1e-9 <= s.time <= t1 + 1e-9:
+            times.append(s.time)
+            samples.append(velocity_at_points(s, pts, params)[0].reshape(len(xs), len(zs)))
+    if len(samples) < 2:
+        raise ValueError(f"fewer than 2 snapshots in [{t0}, {t1}] s")
+    return np.asarray(times), np.asarray(samples)
+
+
+def _profile_stats(u: np.ndarray, zs: np.ndarray, target: np.ndarray) -> pd.DataFrame:
+    """u: (T, len(zs)) samples -> z, u_mean, u_std (population), u_target."""
+    return pd.DataFrame({"z": zs, "u_mean": u.mean(axis=0), "u_std": u.std(axis=0), "u_target": target})
+
+
 def mean_current_profile(case_dir: Path, ref: CaseReference, x: float, t0: float, t1: float,
                          params: KernelParams, n: int = 20) -> pd.DataFrame:
     """Mean and standard deviation of u over snapshots in [t0, t1] at heights 0.05 d .. 0.95 d,
     beside the target U_c(z) (the paper's Figs. 13-15)."""
-    zs = np.linspace(0.05 * ref.depth, 0.95 * ref.depth, n)
-    pts = np.column_stack([np.full_like(zs, x), zs])
-    samples = []
-    for path in _snapshots(case_dir):
-        s = read_snapshot(path)
-        if t0 - 1e-9 <= s.time <= t1 + 1e-9:
-            samples.append(velocity_at_points(s, pts, params)[0])
-    if len(samples) < 2:
-        raise ValueError(f"fewer than 2 snapshots in [{t0}, {t1}] s")
-    u = np.asarray(samples)
+    zs = current_heights(ref, n)
+    _, u = sample_u(case_dir, (x,), zs, t0, t1, params)
     target = np.asarray(ref.field.current_u(zs - ref.depth), dtype=float)
-    return pd.DataFrame({"z": zs, "u_mean": u.mean(axis=0), "u_std": u.std(axis=0), "u_target": target})
+    return _profile_stats(u[:, 0, :], zs, target)
+
+
+def compare_current_case(case_dir: str | Path, protocol: CurrentProtocol | None = None,
+                         n: int = 20) -> dict:
+    """A current-only case against its target profile (paper Section 4.4) in one pass over the
+    snapshots: {'protocol', 'current_profile' (whole run, mid-domain), 'current_windows' (long: t0, t1,
+    z, ...), 'current_sections' (long: x, z, ...), 'current_err' (of the whole-run profile)}."""
+    case_dir = Path(case_dir)
+    doc = case_document(case_dir)
+    protocol = protocol or current_protocol(doc)
+    params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
+    ref = load_reference(case_dir)
+    us = float(doc["current"].get("surface_velocity", 0.0))
+    if doc["current"].get("kind", "none") == "none" or us == 0.0:
+        raise ValueError(f"case {doc.get('case_name')!r} has no current to compare with a target profile")
+    zs = current_heights(ref, n)
+    target = np.asarray(ref.field.current_u(zs - ref.depth), dtype=float)
+    xs = tuple(dict.fromkeys((protocol.x_mid, *protocol.sections)))
+    times, u = sample_u(case_dir, xs, zs, *protocol.window, params)
+    mid = _profile_stats(u[:, 0, :], zs, target)
+    wins = []
+    for t0, t1 in protocol.windows:
+        sel = (times >= t0 - 1e-9) & (times <= t1 + 1e-9)
+        if sel.sum() < 2:
+            raise ValueError(f"fewer than 2 snapshots in the window [{t0}, {t1}] s")
+        wins.append(_profile_stats(u[sel, 0, :], zs, target).assign(t0=t0, t1=t1))
+    secs = [_profile_stats(u[:, xs.index(x), :], zs, target).assign(x=x) for x in protocol.sections]
+    order = ["t0", "t1", "z", "u_mean", "u_std", "u_target"]
+    return {"protocol": protocol, "current_profile": mid,
+            "current_windows": pd.concat(wins, ignore_index=True)[order],
+            "current_sections": pd.concat(secs, ignore_index=True)[["x"] + order[2:]],
+            "current_err": current_error(mid, us)}
 
 
 def current_error(profile: pd.DataFrame, surface_velocity: float) -> float:
@@ -162,10 +301,19 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
     protocol = protocol or paper_protocol(doc)
     params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
     ref = load_reference(case_dir)
-    series = eta_series(case_dir, ref, protocol.eta_x, params, method)
+    series, vel = gauge_series(case_dir, ref, protocol.eta_x, protocol.vg_z, params, method)
     w = window(series, *protocol.eta_window)
     out: dict = {"protocol": protocol, "eta_series": series,
                  "rmse_eta": rmse_eta(w["eta"], w["eta_theory"])}
+    if vel is not None:
+        out["vel_series"] = vel
+    if protocol.eta_profile_time is not None and protocol.eta_profile_range is not None:
+        out["eta_profile"] = eta_profile_vs_theory(case_dir, ref, *protocol.eta_profile_range,
+                                                   protocol.eta_profile_time, params, method)
+    if protocol.inlet_times:
+        x_in = float(doc["flume"].get("x_inlet", 0.0)) + 2 * params.h
+        out["inlet_profile"] = inlet_profiles(case_dir, ref, x_in, protocol.inlet_times, params)
+        out["inlet_x"] = x_in
     if protocol.profile_x is not None:
         for comp, t in (("u", protocol.u_time), ("w", protocol.w_time)):
             prof, norm = velocity_profile_vs_theory(case_dir, ref, protocol.profile_x, t, comp, params)

@@ -10,10 +10,14 @@ docs/postproc.md; in short:
   density estimate, particle masses from run.conf).  Starting from the first height where
   sigma >= fraction * rho0 (inside the water), the surface is the first height above it
   where sigma falls below fraction * rho0, interpolated linearly between the two steps.
-  eta = z_surface - d.  The default fraction 0.5 is calibrated on still water (tests).
-* velocity at (x, z): Shepard-normalised kernel interpolation
-  v(x, z) = sum_b V_b v_b W / sum_b V_b W  with V_b = m_b / rho_b;  NaN when no fluid
-  particle lies within 2h.
+  eta = z_surface - d.  The default fraction 0.52 (CALIBRATED_FRACTION) reads the level of the
+  engine's still water once its particles have moved (disordered surface layer) to 0.001 dp at
+  dp = 0.02 m; 0.5 (LATTICE_FRACTION) is exact on a perfect or randomly jittered lattice, where 0.52
+  reads 0.055 dp low. Calibration: docs/postproc.md, tests/postproc/calibrate_surface_gauge.py.
+* velocity at (x, z): first-order corrected kernel interpolation (the kernel-weighted linear fit
+  of :func:`velocity_at_points`), falling back to the Shepard average
+  v(x, z) = sum_b V_b v_b W / sum_b V_b W  with V_b = m_b / rho_b where the fit is singular;
+  NaN when no fluid particle lies within 2h.
 
 Neighbour search uses scipy's cKDTree (O(N log N)), never an all-pairs loop.
 """
@@ -39,6 +43,12 @@ from .snapshot import Snapshot, read_snapshot
 _BATCH_POINTS = 20000
 
 
+#: threshold fraction unbiased on the engine's disordered still water (docs/postproc.md, calibration)
+CALIBRATED_FRACTION = 0.52
+#: threshold fraction exact on a perfect (or randomly jittered) particle lattice
+LATTICE_FRACTION = 0.5
+
+
 @dataclass(frozen=True)
 class SurfaceMethod:
     """Parameters of the kernel mass-sum surface detection.
@@ -47,7 +57,7 @@ class SurfaceMethod:
     dz_over_dp: step along the vertical line, as a fraction of dp.
     """
 
-    fraction: float = 0.5
+    fraction: float = CALIBRATED_FRACTION
     dz_over_dp: float = 0.125
 
     def __post_init__(self) -> None:
@@ -131,18 +141,9 @@ def _first_downcrossing(zs: np.ndarray, sigma: np.ndarray, threshold: float) -> 
     return float(zs[k - 1] + frac * (zs[k] - zs[k - 1]))
 
 
-def surface_profile(source: Snapshot | FluidCloud, xs: Sequence[float] | np.ndarray,
-                    params: KernelParams, method: SurfaceMethod = SurfaceMethod()) -> np.ndarray:
-    """Surface elevation eta(x) = z_surface(x) - d at each x (vectorised); NaN where dry.
-
-    For each x the vertical line runs from the lowest fluid particle within 2h of the
-    line to 2h above the highest one, in steps of ``method.dz_over_dp * dp``.
-    """
-    cloud = _cloud(source, params)
-    xq = np.atleast_1d(np.asarray(xs, dtype=np.float64))
-    eta = np.full(xq.shape, math.nan)
-    if cloud.tree is None:
-        return eta
+def _surface_columns(cloud: FluidCloud, xq: np.ndarray, params: KernelParams,
+                     method: SurfaceMethod) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The vertical lines of :func:`surface_profile`: (heights, sigma at them, points per line)."""
     h, dz = params.h, method.dz_over_dp * params.dp
     order = np.argsort(cloud.x, kind="stable")
     xs_sorted, zs_sorted = cloud.x[order], cloud.z[order]
@@ -159,17 +160,43 @@ def surface_profile(source: Snapshot | FluidCloud, xs: Sequence[float] | np.ndar
         columns.append(zlo + dz * np.arange(nz))
     counts = np.array([c.size for c in columns], dtype=np.intp)
     if counts.sum() == 0:
-        return eta
+        return np.zeros(0), np.zeros(0), counts
     zall = np.concatenate(columns)
-    xall = np.repeat(xq, counts)
-    sigma = kernel_mass_sum(cloud, np.column_stack([xall, zall]), params)
-    threshold = method.fraction * params.rho0
+    sigma = kernel_mass_sum(cloud, np.column_stack([np.repeat(xq, counts), zall]), params)
+    return zall, sigma, counts
+
+
+def surface_profiles(source: Snapshot | FluidCloud, xs: Sequence[float] | np.ndarray,
+                     params: KernelParams, fractions: Sequence[float],
+                     dz_over_dp: float = SurfaceMethod.dz_over_dp) -> np.ndarray:
+    """eta(x) for several threshold fractions from one evaluation of the mass sum: (len(fractions),
+    len(xs)); NaN where dry. What the calibration of the fraction uses (docs/postproc.md)."""
+    for f in fractions:
+        SurfaceMethod(fraction=f, dz_over_dp=dz_over_dp)  # validates
+    cloud = _cloud(source, params)
+    xq = np.atleast_1d(np.asarray(xs, dtype=np.float64))
+    eta = np.full((len(fractions), xq.size), math.nan)
+    if cloud.tree is None:
+        return eta
+    zall, sigma, counts = _surface_columns(cloud, xq, params, SurfaceMethod(dz_over_dp=dz_over_dp))
     starts = np.concatenate([[0], np.cumsum(counts)])
-    for k in range(xq.size):
-        if counts[k]:
-            sl = slice(starts[k], starts[k + 1])
-            eta[k] = _first_downcrossing(zall[sl], sigma[sl], threshold) - params.still_water_level
+    for i, f in enumerate(fractions):
+        threshold = f * params.rho0
+        for k in range(xq.size):
+            if counts[k]:
+                sl = slice(starts[k], starts[k + 1])
+                eta[i, k] = _first_downcrossing(zall[sl], sigma[sl], threshold) - params.still_water_level
     return eta
+
+
+def surface_profile(source: Snapshot | FluidCloud, xs: Sequence[float] | np.ndarray,
+                    params: KernelParams, method: SurfaceMethod = SurfaceMethod()) -> np.ndarray:
+    """Surface elevation eta(x) = z_surface(x) - d at each x (vectorised); NaN where dry.
+
+    For each x the vertical line runs from the lowest fluid particle within 2h of the
+    line to 2h above the highest one, in steps of ``method.dz_over_dp * dp``.
+    """
+    return surface_profiles(source, xs, params, [method.fraction], method.dz_over_dp)[0]
 
 
 def surface_elevation(source: Snapshot | FluidCloud, x: float, params: KernelParams,
@@ -357,7 +384,8 @@ def method_metadata(params: KernelParams, method: SurfaceMethod, gauges: Sequenc
         "particles": "fluid (type 0) only",
         "eta_method": (f"kernel mass sum sum_b m_b W < {method.fraction} * rho0 going up a vertical "
                        f"line in steps of {method.dz_over_dp} dp, linear interpolation"),
-        "velocity_method": "Shepard-normalised kernel interpolation, V_b = m_b / rho_b",
+        "velocity_method": ("first-order corrected kernel interpolation (kernel-weighted linear fit, "
+                            "V_b = m_b / rho_b; Shepard where the fit is singular)"),
         "surface_method": asdict(method),
         "params": asdict(params),
         "gauges": [asdict(g) for g in gauges],

@@ -10,8 +10,18 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
+
+
+#: a real number as the engine's reader accepts it (decimal notation; Python's float() would also
+#: take "1_000", "nan", "inf" and non-ASCII digits, which the engine rejects)
+_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", re.ASCII)
+
+
+#: characters a text line of run.conf must not hold (the engine rejects them too)
+_CONTROL = re.compile(r"[\x00-\x08\x0a-\x1f\x7f]")
 
 
 class RunConfError(ValueError):
@@ -41,6 +51,9 @@ class RunConf:
             v = float(value)
         except ValueError:
             raise RunConfError(f"{self.path}:{line}: key {key!r}: {value!r} is not a number") from None
+        if math.isfinite(v) and not _NUMBER.fullmatch(value):
+            raise RunConfError(f"{self.path}:{line}: key {key!r}: {value!r} is not a number "
+                               "(decimal notation expected)")
         if not math.isfinite(v):
             raise RunConfError(f"{self.path}:{line}: key {key!r}: {value!r} is not finite")
         return v
@@ -57,7 +70,14 @@ class RunConf:
 def parse_run_conf(text: str, path: Path) -> RunConf:
     """Parse run.conf text; ``path`` is used in error messages."""
     entries: dict[str, tuple[str, int]] = {}
-    for lineno, raw in enumerate(text.splitlines(), start=1):
+    # lines end at "\n" only (as in the engine; str.splitlines() would also split at \f, \x1c,
+    # U+2028, ... and number the lines differently); a CR of a CRLF line end is dropped
+    for lineno, raw in enumerate(text.split("\n"), start=1):
+        if raw.endswith("\r"):
+            raw = raw[:-1]
+        bad = _CONTROL.search(raw)
+        if bad:
+            raise RunConfError(f"{path}:{lineno}: control character {bad.group()!r} in a text line")
         line = raw.split("#", 1)[0].strip()
         if not line:
             continue
@@ -77,7 +97,7 @@ def read_run_conf(path: str | os.PathLike[str]) -> RunConf:
     """Read and parse a run.conf file."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_bytes().decode("utf-8")  # no newline translation: a lone CR is an error
     except OSError as e:
         raise RunConfError(f"{p}: cannot read: {e.strerror}") from None
     except UnicodeDecodeError as e:

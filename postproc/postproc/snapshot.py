@@ -8,6 +8,7 @@ claims against the file before handing out a single array.
 
 from __future__ import annotations
 
+import math
 import mmap
 import os
 import re
@@ -142,10 +143,16 @@ def read_snapshot(path: str | os.PathLike[str]) -> Snapshot:
         raise fail(f"file has {actual} bytes, header says {file_bytes} (trailing data)")
     if reserved != 0:
         raise fail(f"reserved header word is {reserved}, expected 0")
+    if not math.isfinite(time):
+        raise fail(f"time is {time}, expected a finite number of seconds")
+    if n > actual:  # as the engine: n particles need at least n bytes (a corrupt n is not believed)
+        raise fail(f"n = {n} particles cannot fit in a file of {actual} bytes")
     counts = Counts(nf, nb, ni, no)
     if counts.total != n:
         raise fail(f"n = {n} but counts by type sum to {counts.total} "
                    f"(fluid {nf}, boundary {nb}, inlet {ni}, outlet {no})")
+    if n > 0 and nfields == 0:
+        raise fail(f"n = {n} particles but no field")
     table_end = HEADER_BYTES + nfields * ENTRY_BYTES
     if table_end > file_bytes:
         raise fail(f"field table of {nfields} entries ends at byte {table_end}, "

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -123,3 +125,49 @@ def write_wave_case(case_dir: Path, tank: Tank, wave: LinearWave, times: list[fl
         paths.append(write_snapshot(case_dir / "out" / f"snap_{k:05d}.bin",
                                     wave_lattice(tank, wave, t), time=t, step=100 * k))
     return paths
+
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "cases" / "paper"
+
+
+def theory_case(case_dir: Path, dp: float = 0.05, offset: float = 0.0,
+                times: list[float] | None = None, xmax: float = 11.0) -> Path:
+    """A real gencase case (paper case named by ``case_dir``'s name) whose out/ holds synthetic
+    snapshots that follow the case's own theory: the still-water lattice sheared column by column to
+    the theoretical surface, z = z0 + eta(x, t) (area-preserving, so the kernel mass sum stays rho0
+    inside; a stretch z0 (d + eta)/d would thin the columns under crests and read them low),
+    velocities of the theory at each particle (at max(z, 0) for the few sheared below the bed), plus
+    ``offset * (-1)^k`` on u of snapshot k. Times default to the paper's instants for a
+    focused group (0, the eta window, 14.25, 15.5, 16 s), or every 2 s to t_end for a current case."""
+    import subprocess
+
+    from postproc.reference import load_reference
+    from postproc.runconf import read_run_conf
+
+    xml = PAPER / f"{case_dir.name}.xml"
+    gencase = Path(sys.executable).parent / "gencase"
+    case_dir.parent.mkdir(parents=True, exist_ok=True)
+    subprocess.run([str(gencase), str(xml), str(case_dir), "--force", "--set", f"particles.dp={dp}"],
+                   check=True, capture_output=True)
+    ref = load_reference(case_dir)
+    params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
+    doc = json.loads((case_dir / "case.json").read_text(encoding="utf-8"))
+    if times is None:
+        if doc["waves"]["kind"] == "focused":
+            times = [0.0, 10.0, 12.0, 14.25, 15.5, 16.0, 18.0, 22.0]
+        else:
+            times = list(np.arange(0.0, float(doc["config"]["run"]["t_end"]) + 1e-9, 2.0))
+    d = ref.depth
+    i, j = np.meshgrid(np.arange(int(round(xmax / dp))), np.arange(int(round(d / dp))), indexing="ij")
+    x, z0 = (i.ravel() + 0.5) * dp, (j.ravel() + 0.5) * dp
+    (case_dir / "out").mkdir(exist_ok=True)
+    for k, t in enumerate(times):
+        eta = ref.eta(x, t)
+        z = z0 + eta
+        zt = np.maximum(z, 0.0)
+        u = ref.u(x, zt, t) + offset * (-1) ** k
+        w = ref.w(x, zt, t)
+        write_snapshot(case_dir / "out" / f"snap_{k:05d}.bin",
+                       fluid_fields(x, z, u, w, rho=params.rho0), time=float(t), step=k)
+    return case_dir

@@ -30,7 +30,9 @@ def case(tmp_path: Path) -> Path:
 
 def test_gauges_time_series_against_linear_theory(case: Path, tmp_path: Path) -> None:
     out = tmp_path / "g" / "gauges.csv"
-    assert main(["gauges", str(case), "--eta", "0.8", "1.05", "--vel", "1.2,0.25", "--out", str(out)]) == 0
+    # synthetic lattice data: the lattice-exact fraction 0.5 (the default 0.52 is for engine output)
+    assert main(["gauges", str(case), "--eta", "0.8", "1.05", "--vel", "1.2,0.25", "--out", str(out),
+                 "--fraction", "0.5"]) == 0
     df = pd.read_csv(out)
     assert list(df.columns) == ["time", "step", "eta:x0.8", "eta:x1.05", "u:x1.2_z0.25", "w:x1.2_z0.25"]
     np.testing.assert_allclose(df["time"], TIMES)
@@ -51,7 +53,8 @@ def test_gauges_from_case_json_then_plot(case: Path) -> None:
     (case / "case.json").write_text(json.dumps({"name": "t", "gauges": [
         {"name": "WG", "kind": "eta", "x": 1.0},
         {"name": "VG", "kind": "velocity", "x": 1.0, "z": 0.3}]}))
-    assert main(["gauges", str(case)]) == 0
+    assert main(["gauges", str(case), "--fraction", "0.5"]) == 0
+    assert json.loads((case / "gauges.meta.json").read_text())["surface_method"]["fraction"] == 0.5
     df = pd.read_csv(case / "gauges.csv")
     assert list(df.columns) == ["time", "step", "eta:WG", "u:VG", "w:VG"]
     assert df["eta:WG"].iloc[0] == pytest.approx(WAVE.a, abs=0.02 * WAVE.a)

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from postproc.gauges import (FluidCloud, Gauge, SurfaceMethod, gauge_snapshot, kernel_mass_sum,
+from postproc.gauges import (LATTICE_FRACTION, FluidCloud, Gauge, SurfaceMethod, gauge_snapshot, kernel_mass_sum,
                              surface_elevation, surface_profile, velocity_at, velocity_profile)
 from postproc.snapshot import Counts, Snapshot
 
@@ -26,6 +26,8 @@ def snap(fields: dict[str, np.ndarray], time: float = 0.0) -> Snapshot:
     return Snapshot(path=None, time=time, step=0, n=n, counts=counts, fields=fields)
 
 
+#: the lattice-exact threshold (the default is calibrated on disordered water: test_surface_calibration)
+LATTICE = SurfaceMethod(fraction=LATTICE_FRACTION)
 TANKS = [Tank(), Tank(dp=0.05, nrow=12, length=4.0), Tank(coefh=1.2, nrow=20)]
 
 
@@ -34,7 +36,7 @@ def test_still_water_reads_level_with_fraction_half(tank: Tank) -> None:
     s = snap(wave_lattice(tank, None))
     # x on a particle column, between columns, and at arbitrary offsets, away from the walls
     xs = tank.length / 2 + tank.dp * np.array([0.0, 0.5, 0.137, 0.25, 3.71])
-    eta = surface_profile(s, xs, tank.params)
+    eta = surface_profile(s, xs, tank.params, LATTICE)
     # tolerance: 1 % of dp (measured: 1e-3 dp)
     assert np.all(np.abs(eta) < 0.01 * tank.dp), eta / tank.dp
 
@@ -51,7 +53,8 @@ def test_fraction_calibration_matters() -> None:
 def test_step_size_does_not_change_result() -> None:
     tank = Tank()
     s = snap(wave_lattice(tank, None))
-    e = [surface_elevation(s, 1.003, tank.params, SurfaceMethod(dz_over_dp=r)) for r in (0.5, 0.25, 0.0625)]
+    e = [surface_elevation(s, 1.003, tank.params, SurfaceMethod(fraction=0.5, dz_over_dp=r))
+         for r in (0.5, 0.25, 0.0625)]
     assert max(e) - min(e) < 0.002 * tank.dp
 
 
@@ -69,7 +72,7 @@ def test_linear_wave_surface_profile(a: float) -> None:
     wave = LinearWave(a=a, wavelength=1.0, d=tank.d)
     s = snap(wave_lattice(tank, wave))
     xs = np.linspace(0.5, 1.5, 41)
-    eta = surface_profile(s, xs, tank.params)
+    eta = surface_profile(s, xs, tank.params, LATTICE)
     # tolerance: 2 % of the amplitude (measured 1.1-1.2 %, a curvature effect ~ a (kh)^2)
     np.testing.assert_allclose(eta, wave.eta(xs), atol=0.02 * a)
 
@@ -92,7 +95,7 @@ def test_only_fluid_particles_count() -> None:
     both["z"][-nb:] = tank.d + 0.5 * tank.dp
     both["type"][-nb:] = 1
     both["rho"][-nb:] = tank.rho0
-    assert abs(surface_elevation(snap(both), 1.0, tank.params)) < 0.01 * tank.dp
+    assert abs(surface_elevation(snap(both), 1.0, tank.params, LATTICE)) < 0.01 * tank.dp
 
 
 def test_velocity_constant_field_is_exact_even_near_surface() -> None:
@@ -146,7 +149,7 @@ def test_gauge_snapshot_columns() -> None:
     wave = LinearWave(a=0.02, wavelength=1.0, d=tank.d)
     s = snap(wave_lattice(tank, wave), time=0.0)
     gauges = [Gauge("WG1", "eta", 1.0), Gauge("VG1", "velocity", 1.25, 0.25)]
-    row = gauge_snapshot(s, gauges, tank.params)
+    row = gauge_snapshot(s, gauges, tank.params, LATTICE)
     assert set(row) == {"time", "step", "eta:WG1", "u:VG1", "w:VG1"}
     assert row["eta:WG1"] == pytest.approx(0.02, abs=0.02 * 0.02)
     ue, we = wave.velocity(np.array([1.25]), np.array([0.25]))
