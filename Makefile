@@ -15,7 +15,7 @@ DEMO_CASE  ?= cases/dam_break.xml
 DEMO_DIR   ?= demo-output
 PYTEST_ARGS ?=
 
-.PHONY: all setup deps venv engine test test-engine test-python demo bench-cpu clean
+.PHONY: all setup deps venv engine test test-engine test-python test-fuzz fuzz demo bench-cpu clean
 
 all: engine
 
@@ -47,7 +47,13 @@ test-python: venv engine
 	@bash scripts/install-test-deps
 	WCF_ENGINE=$(abspath $(ENGINE)) $(VPY) -m pytest -q tests $(PYTEST_ARGS)
 
-test: test-engine test-python
+# Coverage-guided fuzzing of the input readers, bounded in time (docs/fuzzing.md); longer by hand:
+# make fuzz FUZZ_SECONDS=600
+FUZZ_SECONDS ?= 10
+test-fuzz fuzz: venv
+	JOBS=$(JOBS) bash scripts/fuzz --seconds $(FUZZ_SECONDS)
+
+test: test-engine test-python test-fuzz
 
 demo: venv engine
 	@bash scripts/demo $(DEMO_CASE) $(DEMO_DIR)

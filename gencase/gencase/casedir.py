@@ -135,7 +135,7 @@ def write_sea_files(res: Resolved, outdir: Path, case: ParsedCase | None = None)
             outdir,
             field,
             x_sections=inlet.inlet_section_centres(ob.buffer_layers, dp, ob.inlet_sections),
-            heights=inlet.heights_for(ob.inlet_heights, res.still_water_level),
+            heights=inlet.model_heights(ob.inlet_model, ob.inlet_heights, res.still_water_level, dp),
             t_end=cfg.run.t_end,
         )
     except ValueError as e:  # theory errors (dispersion, blocking, spectrum, inlet) are ValueErrors

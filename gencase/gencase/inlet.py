@@ -2,6 +2,9 @@
 
 - inlet_section_centres(): x of the vertical sections of the inlet buffer (centres of equal parts of
   x in [-n_layers dp, 0], x = 0 the inlet interface).
+- model_heights(): the heights of an inlet model (open_boundary.inlet_model): "heights" (n heights,
+  default_heights' rule) or "exact" (exact_heights(): theory at every buffer particle row, a dense
+  piecewise-linear table of at most MAX_HEIGHTS heights, the engine's limit).
 - default_heights(): heights (engine frame, m above the bed) at which u is imposed; the engine fits
   the exact parabola through three of them at every instant (paper Section 3.1, Fig. 6).
 - reconstruct(): that profile-from-heights rule (1: constant, 2: straight line, 3: exact parabola,
@@ -41,6 +44,10 @@ DT_MAX = 0.01
 #: z in [-d + dp/2, 0] (docs/theory.md; optimise_fractions(metric="max", bed_offset=0.01) gives
 #: 0.029, 0.616, 0.963, rounded here to 0.01)
 DEFAULT_FRACTIONS_3 = (0.03, 0.62, 0.96)
+#: the engine's limit on heights per section (engine/src/physics/inlet_profile.h)
+MAX_HEIGHTS = 32
+#: fewest heights of the "exact" model: the engine interpolates piecewise linearly from 4 heights on
+MIN_EXACT_HEIGHTS = 4
 CURRENT_PROFILE_TOL = 1e-4  # linear interpolation of current.dat errs by < tol * max|U|
 
 
@@ -76,6 +83,35 @@ def heights_for(n: int, depth: float) -> list[float]:
     else:  # Chebyshev nodes of the column
         fr = [0.5 * (1.0 - math.cos(math.pi * (j + 0.5) / n)) for j in range(n)]
     return [f * depth for f in fr]
+
+
+def exact_heights(depth: float, dp: float, max_heights: int = MAX_HEIGHTS) -> list[float]:
+    """Heights of the "exact" inlet model: n = min(max_heights, max(4, round(d/dp))) heights evenly
+    spaced over the particle column [dp/2, d - dp/2] (engine frame). For d/dp <= max_heights these
+    are the rows of the buffer particles at rest, so the engine's piecewise-linear profile equals the
+    theory at every buffer particle (of the still column); beyond, a dense table whose error
+    column_error() measures (docs/theory.md)."""
+    if not (depth > 0.0 and dp > 0.0 and dp < depth):
+        raise InletError(f"exact heights need 0 < dp < depth, got dp = {dp}, depth = {depth}")
+    if max_heights < MIN_EXACT_HEIGHTS:
+        raise InletError(f"max_heights must be >= {MIN_EXACT_HEIGHTS}, got {max_heights}")
+    n = min(max_heights, max(MIN_EXACT_HEIGHTS, int(round(depth / dp))))
+    lo, hi = 0.5 * dp, depth - 0.5 * dp
+    if hi - lo < 1e-9 * depth:  # d/dp ~ 1: spread over the open column instead
+        lo, hi = depth / (n + 1), depth * n / (n + 1)
+    return [float(v) for v in np.linspace(lo, hi, n)]
+
+
+def model_heights(model: str, n_heights: int, depth: float, dp: float) -> list[float]:
+    """Heights for open_boundary.inlet_model: "heights" -> heights_for(n_heights, depth) (1 at mid
+    depth, 3 at DEFAULT_FRACTIONS_3, else Chebyshev nodes); "exact" -> exact_heights(depth, dp)."""
+    if model == "exact":
+        return exact_heights(depth, dp)
+    if model == "heights":
+        if n_heights > MAX_HEIGHTS:
+            raise InletError(f"at most {MAX_HEIGHTS} heights (the engine's limit), got {n_heights}")
+        return heights_for(n_heights, depth)
+    raise InletError(f"inlet model must be 'heights' or 'exact', got {model!r}")
 
 
 def default_heights(field: WaveField, n: int | None = None) -> list[float]:
@@ -379,5 +415,38 @@ def paper_error_table(csv_path: str | None = None, dt: float = 0.02) -> str:
     return "\n".join(rows)
 
 
-if __name__ == "__main__":  # python -m gencase.inlet : regenerate the table of docs/theory.md
-    print(paper_error_table())
+#: the inlet models of the speed-accuracy study (scripts/tradeoff.py): label -> (model, n_heights)
+STUDY_MODELS: tuple[tuple[str, str, int], ...] = (
+    ("1 height", "heights", 1), ("3 heights", "heights", 3), ("5 heights", "heights", 5),
+    ("exact", "exact", 0))
+
+
+def model_error_table(dps: Sequence[float] = (0.06, 0.02), csv_path: str | None = None,
+                      dt: float = 0.02) -> str:
+    """Markdown table of column_error() (particle column [-d + dp/2, 0], the measure of
+    paper_error_table) of each inlet model of STUDY_MODELS for the paper's 12 cases at each dp."""
+    from .theory.kinematics import build_field
+    from .theory.paper_cases import DEFAULT_CSV, load_paper_cases
+
+    cases = load_paper_cases(csv_path or DEFAULT_CSV)
+    head = ["test", "case"] + [f"{lab}, dp {dp:g}: max / RMS" for dp in dps for lab, _, _ in STUDY_MODELS]
+    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for c in cases:
+        f = build_field(c.wave, c.current, c.depth)
+        cells = [str(c.test), c.name]
+        for dp in dps:
+            xs = inlet_section_centres(8, dp)
+            t = np.arange(0.0, c.duration + 0.5 * dt, dt)
+            sampler = _ColumnSampler(f, xs, t)
+            for _, model, n in STUDY_MODELS:
+                h = model_heights(model, n, c.depth, dp)
+                e = column_error(f, h, xs, c.duration, dt, bed_offset=0.5 * dp, _sampler=sampler)
+                cells.append(f"{e.max_error:.4f} / {e.rms_error:.4f}")
+        rows.append("| " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+if __name__ == "__main__":  # python -m gencase.inlet [models]: regenerate the tables of docs/theory.md
+    import sys
+
+    print(model_error_table() if sys.argv[1:] == ["models"] else paper_error_table())

@@ -16,6 +16,8 @@ from gencase.xmlcase import ParsedCase
 
 REL_TOL = 1e-6  # lengths must be whole multiples of dp within this relative tolerance
 MAX_OUTPUTS = 1_000_000
+MAX_INLET_SECTIONS = 16  # the engine's kMaxInletSections (engine/src/physics/inlet_profile.h)
+COEFH_RANGE = (0.5, 4.0)  # h = coefh sqrt(2) dp: a kernel support 2h of 1.4 to 11 dp
 _NAME = re.compile(r"^[A-Za-z0-9_.\-]{1,64}$")
 
 
@@ -51,6 +53,8 @@ class Resolved:
 def whole_multiple(value: float, dp: float) -> Optional[int]:
     """value/dp as an int when it is whole within REL_TOL (relative), else None."""
     ratio = value / dp
+    if not math.isfinite(ratio):  # dp so small (or value so large) that the ratio overflows
+        return None
     n = round(ratio)
     if n >= 1 and abs(ratio - n) <= REL_TOL * max(1.0, abs(ratio)):
         return n
@@ -95,7 +99,9 @@ def _check_constants_physics(case: ParsedCase) -> None:
             raise CaseError("give either c0 or c0_coef, not both", case.origin("constants.c0"))
     _require(case, "constants.c0_coef", c.c0_coef > 0, "c0_coef must be > 0")
     _require(case, "particles.dp", p.dp > 0, "dp must be > 0")
-    _require(case, "particles.coefh", p.coefh > 0, "coefh must be > 0")
+    lo, hi = COEFH_RANGE
+    _require(case, "particles.coefh", lo <= p.coefh <= hi,
+             f"coefh must be in [{lo}, {hi}] (h = coefh*sqrt(2)*dp; a kernel support 2h of 1.4 to 11 dp)")
     if p.boundary_layers is not None:
         _require(case, "particles.boundary_layers", 1 <= p.boundary_layers <= 100,
                  "boundary_layers must be between 1 and 100")
@@ -121,6 +127,9 @@ def _check_geometry(case: ParsedCase) -> tuple[int, int, int]:
     dpt = _dp_text(case)
     _require(case, "geometry.length", g.length > 0, "length must be > 0")
     _require(case, "geometry.height", g.height > 0, "height must be > 0")
+    for key, value in (("geometry.length", g.length), ("geometry.height", g.height)):
+        _require(case, key, value / dp <= C.MAX_PARTICLES,
+                 f"{key.split('.')[1]} {value} is more than {C.MAX_PARTICLES} particle spacings ({dpt})")
     nx = whole_multiple(g.length, dp)
     _require(case, "geometry.length", nx is not None,
              f"length {g.length} is not a whole multiple of {dpt} (length/dp = {g.length / dp:.9g})")
@@ -179,6 +188,8 @@ def _check_sea(case: ParsedCase) -> None:
         zs = cur.table_z
         _require(case, "current.table_z", all(a < b for a, b in zip(zs, zs[1:])),
                  "point z values must increase")
+        _require(case, "current.table_u", all(math.isfinite(v) for v in cur.table_u),
+                 "point u values must be finite")
         d = g.depth
         _require(case, "current.table_z", zs[0] >= -d - 1e-9 and zs[-1] <= 1e-9,
                  f"point z values must lie in [-d, 0] = [{-d}, 0] (theory frame)")
@@ -188,10 +199,14 @@ def _check_open_damping_run(case: ParsedCase, length: float) -> tuple[Optional[f
     ob, dmp, run = case.config.open_boundary, case.config.damping, case.config.run
     _require(case, "open_boundary.buffer_layers", 1 <= ob.buffer_layers <= 100,
              "buffer_layers must be between 1 and 100")
-    _require(case, "open_boundary.inlet_heights", 1 <= ob.inlet_heights <= 100,
-             "inlet_heights must be between 1 and 100")
-    _require(case, "open_boundary.inlet_sections", 1 <= ob.inlet_sections <= 100,
-             "inlet_sections must be between 1 and 100")
+    from gencase.inlet import MAX_HEIGHTS
+
+    _require(case, "open_boundary.inlet_heights", 1 <= ob.inlet_heights <= MAX_HEIGHTS,
+             f"inlet_heights must be between 1 and {MAX_HEIGHTS} (the engine's limit, "
+             "engine/src/physics/inlet_profile.h)")
+    _require(case, "open_boundary.inlet_sections", 1 <= ob.inlet_sections <= MAX_INLET_SECTIONS,
+             f"inlet_sections must be between 1 and {MAX_INLET_SECTIONS} (the engine's limit, "
+             "kMaxInletSections in engine/src/physics/inlet_profile.h)")
     x0: Optional[float] = None
     x1: Optional[float] = None
     if dmp.enabled:
@@ -309,6 +324,18 @@ def resolve(case: ParsedCase) -> Resolved:
     _require(case, "particles.dp", estimate <= C.MAX_PARTICLES,
              f"dp = {dp} gives about {estimate} particles; at most {C.MAX_PARTICLES}")
     outlet_abs, inlet_abs, strip, tau = _absorption(case)
+    # Every derived number goes into run.conf, whose reader (the engine) rejects non-finite values:
+    # a product of large finite inputs that overflows is an error here, at the input that caused it.
+    derived = (
+        ("constants.c0" if con.c0 is not None else "constants.c0_coef", "c0", c0),
+        ("constants.rho0", "mass = rho0*dp^2", con.rho0 * dp * dp),
+        ("run.rho_max_ratio", "rho_max = rho_max_ratio*rho0", cfg.run.rho_max_ratio * con.rho0),
+        ("geometry.height", "the domain box", domain[3]),
+        ("open_boundary.absorption_tau", "absorption_tau", tau),
+        ("open_boundary.absorption_strip", "absorption_strip", strip),
+    )
+    for key, what, value in derived:
+        _require(case, key, math.isfinite(value) and value >= 0, f"{what} = {value} is not a finite number")
     return Resolved(
         config=cfg,
         c0=c0,

@@ -216,8 +216,8 @@ def case_from_root(root: etree._Element, name: str) -> tuple[C.CaseConfig, dict[
             if tag == "current":
                 points = [p for p in elem if isinstance(p.tag, str)]
                 if points:
-                    values["table_z"] = tuple(float(p.get("z")) for p in points)
-                    values["table_u"] = tuple(float(p.get("u")) for p in points)
+                    values["table_z"] = tuple(_point_value(p, "z", name) for p in points)
+                    values["table_u"] = tuple(_point_value(p, "u", name) for p in points)
                     origins["current.table_z"] = origins["current.table_u"] = Origin(
                         f"{name}:{points[0].sourceline}", render_element(points[0])
                     )
@@ -232,6 +232,14 @@ def case_from_root(root: etree._Element, name: str) -> tuple[C.CaseConfig, dict[
         else:  # unreachable after schema validation
             raise CaseError("unknown element", origins[tag])
     return dataclasses.replace(cfg, **sections), origins
+
+
+def _point_value(elem: etree._Element, attr: str, name: str) -> float:
+    """A finite number of a <point z= u=/> (xs:double also admits INF and NaN)."""
+    try:
+        return float(parse_value(elem.get(attr, ""), float))
+    except ValueError as e:
+        raise CaseError(f"{attr}: {e}", Origin(f"{name}:{elem.sourceline}", render_element(elem, attr))) from None
 
 
 MAX_TABLE_BYTES = 1 << 20  # a current profile is a few kilobytes

@@ -14,8 +14,10 @@ is undefined (a ValueError is raised).
 from __future__ import annotations
 
 import csv
+import io
 import math
 import pathlib
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +30,20 @@ FloatArray = NDArray[np.float64]
 
 #: tolerance (relative to d) with which a table must reach the bed and the surface
 TABLE_COVER_TOL = 1e-6
+
+#: a number in a CSV profile: plain decimal notation (Python's float() also takes "1_0", "nan",
+#: "inf" and non-ASCII digits, none of which is a number in a data file)
+_CSV_NUMBER = re.compile(r"\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*", re.ASCII)
+
+
+def _csv_number(text: str) -> float:
+    """A finite number in plain decimal notation; ValueError otherwise."""
+    if not _CSV_NUMBER.fullmatch(text):
+        raise ValueError(text)
+    v = float(text)
+    if not math.isfinite(v):
+        raise ValueError(text)
+    return v
 
 
 class CurrentProfileError(ValueError):
@@ -200,22 +216,30 @@ def read_current_csv(path: pathlib.Path | str) -> tuple[tuple[float, ...], tuple
     p = pathlib.Path(path)
     if not p.is_file():
         raise CurrentProfileError(f"{p}: current profile file not found")
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = p.read_bytes().count(b"\n", 0, e.start) + 1
+        raise CurrentProfileError(f"{p}:{line}: not UTF-8 text") from None
     zs: list[float] = []
     us: list[float] = []
     header_allowed = True
-    with p.open(newline="") as fh:
+    if "\0" in text:
+        raise CurrentProfileError(f"{p}:{text.count(chr(10), 0, text.index(chr(0))) + 1}: NUL byte in a text file")
+    with io.StringIO(text, newline="") as fh:
         for lineno, row in enumerate(csv.reader(fh), start=1):
             if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
                 continue
             if len(row) != 2:
                 raise CurrentProfileError(f"{p}:{lineno}: expected 2 columns 'z,U', got {len(row)}")
             try:
-                zv, uv = float(row[0]), float(row[1])
+                zv, uv = _csv_number(row[0]), _csv_number(row[1])
             except ValueError:
                 if header_allowed:  # one header line before any data
                     header_allowed = False
                     continue
-                raise CurrentProfileError(f"{p}:{lineno}: expected two numbers 'z,U', got {row!r}") from None
+                raise CurrentProfileError(
+                    f"{p}:{lineno}: expected two numbers 'z,U' (finite, decimal notation), got {row!r}") from None
             header_allowed = False
             if zs and zv <= zs[-1]:
                 raise CurrentProfileError(

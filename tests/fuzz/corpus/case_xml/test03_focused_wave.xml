@@ -1,0 +1,26 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Paper test 3 (Yang et al. 2023, Tables 1 and 5), from /work/shared/reference/paper_cases.csv.
+     Engine frame: bed at z = 0, still water at z = depth, x = 0 at the inlet interface.
+     The flume is the paper's domain (11 m) followed by its damping zone (11 m): length 22 m,
+     which reproduces the particle count of the paper's Table 4 (88,600 at dp = 0.02 for test 3). -->
+<case name="test03_focused_wave" version="1">
+  <description>Paper test 3: focused wave.</description>
+  <constants g="9.81" rho0="1000" c0="109.6"/>
+  <particles dp="0.02"/>
+  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
+  <geometry kind="flume" length="22" depth="1.5" height="3"/>
+  <waves kind="focused" spectrum="jonswap" gamma="3.3" focus_amplitude="0.05" tp="3" x_focus="5.5" t_focus="16"/>
+  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- paper section 3.3: both components, beta 10 (linear waves alone) -->
+  <damping x0="11" x1="22" beta="10" components="xz"/>
+  <run t_end="32" dt_out="0.05"/>
+  <!-- mid-domain gauges; velocity at z/d = -1/3 (engine z = 1 m) -->
+  <gauges>
+    <gauge name="eta_mid" x="5.5" kind="eta"/>
+    <gauge name="vel_mid" x="5.5" z="1" kind="velocity"/>
+    <gauge name="eta_x0.2" x="0.2" kind="eta"/>
+    <gauge name="eta_x3" x="3" kind="eta"/>
+    <gauge name="eta_x8" x="8" kind="eta"/>
+    <gauge name="eta_x10.8" x="10.8" kind="eta"/>
+  </gauges>
+</case>
