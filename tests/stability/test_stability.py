@@ -1,0 +1,83 @@
+"""CI-size stability checks (docs/stability.md): an instability ends with exit 3, a message naming
+the particle and the time, and finite snapshots up to it; a low speed of sound and coarse particles
+stay stable with bounded errors; a blocked opposing current is refused by gencase.
+Each engine run is a few thousand steps on ~500-2400 particles: the four tests took 129 s on the
+shared 2-core machine under a load average of 9 (mostly waiting for a core)."""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from postproc.snapshot import list_snapshots, read_snapshot
+
+
+def test_cfl_far_too_large_ends_with_exit_3_and_finite_snapshots(stab, engine, tmp_path):
+    # dam break (0.3 m x 0.6 m, dp 0.02) with the paper's weak viscosity alpha 0.01: CFL 1 is far too large
+    pt = stab.LadderPoint("cfl", "1.0", stab.DAMBREAK, ("particles.dp=0.02", "physics.visc_alpha=0.01",
+                                                        "physics.cfl=1.0", "run.t_end=1.0", "run.dt_out=0.05"), 600)
+    o = stab.run_point(pt, tmp_path, engine, threads=1)
+    assert o.status == "failed" and o.rc == 3, o
+    assert o.fault and o.particle is not None and 0.0 < o.t_fail < 1.0 and o.x is not None
+    assert f"particle id {o.particle}" in o.message and "snapshots written so far are kept" in o.message
+    # the snapshots before the failure are all there, readable and finite, and none after it
+    assert o.snapshots == math.floor(o.t_fail / 0.05 + 1e-9) + 1 and o.snapshots_finite is True
+    times = [read_snapshot(p).time for p in list_snapshots(o.case_dir)]
+    assert times[-1] <= o.t_fail
+    lag = np.asarray(times) - 0.05 * np.arange(len(times))  # written at the first step past k dt_out
+    assert np.all(lag >= -1e-9) and np.all(lag < 2e-3), lag
+    assert o.message.split("wcf-engine: ", 1)[1] in (tmp_path / "cfl_1.0" / "out" / "run.log").read_text()
+    # the same case at CFL 0.2 passes the time where CFL 1 failed: the failure is the time step's
+    ok = stab.run_point(stab.LadderPoint("cfl", "0.2", stab.DAMBREAK,
+                                         ("particles.dp=0.02", "physics.visc_alpha=0.01", "physics.cfl=0.2",
+                                          f"run.t_end={o.t_fail + 0.02:.4f}", "run.dt_out=0.05"), 600),
+                        tmp_path, engine, threads=1)
+    assert ok.status == "stable" and ok.snapshots_finite is True, ok
+
+
+def test_low_c0_still_water_stays_hydrostatic(stab, engine, tmp_path):
+    # c0 = 5 sqrt(g d) (d = 0.5 m: 11.1 m/s), Morris EOS: hydrostatic density rho0 (1 + g (d - z) / c0^2)
+    # varies by 4 % over the depth; after 1 s it must hold within 0.5 % of rho0, velocities < 5 % sqrt(g d)
+    pt = stab.LadderPoint("low_c0", "5", stab.TANK, ("particles.dp=0.025", "constants.c0_coef=5",
+                                                     "run.t_end=1", "run.dt_out=0.25"), 600)
+    o = stab.run_point(pt, tmp_path, engine, threads=1)
+    assert o.status == "stable" and o.snapshots == 5 and o.snapshots_finite is True, o
+    s = read_snapshot(list_snapshots(o.case_dir)[-1])
+    assert s.time == pytest.approx(1.0)
+    fl = s["type"] == 0
+    d, g = 0.5, 9.81
+    c0 = 5 * math.sqrt(g * d)
+    rho_h = 1000.0 * (1.0 + g * (d - s["z"][fl]) / c0**2)
+    assert np.abs(s["rho"][fl] - rho_h).max() < 5.0  # kg/m^3 (0.5 % of rho0; the variation is 43 kg/m^3)
+    assert np.hypot(s["vx"][fl], s["vz"][fl]).max() < 0.05 * math.sqrt(g * d)
+
+
+def test_coarse_current_flume_is_stable_with_mass_balance(stab, engine, tmp_path):
+    # test 4a (uniform 0.1 m/s current) at d/dp = 10 for 2 s: particles enter and leave, the engine's
+    # mass bookkeeping closes exactly and the fluid volume drifts by less than 1 %
+    pt = stab.LadderPoint("coarse", "d/dp=10", stab.T4A, ("particles.dp=0.15", "geometry.length=10.95",
+                                                          "run.t_end=2", "run.dt_out=0.5"), 600)
+    o = stab.run_point(pt, tmp_path, engine, threads=1)
+    assert o.status == "stable" and o.snapshots == 5 and o.snapshots_finite is True, o
+    assert o.t_reached == pytest.approx(2.0)
+    assert o.mass_through > 0.0  # fluid did cross both boundaries
+    assert abs(o.balance_residual) < 1e-9
+    assert abs(o.volume_drift) < 0.01 and abs(o.level_drift_m) < 0.015  # 1 % of d / 0.1 dp
+
+
+def test_opposing_current_at_blocking_is_refused(stab, tmp_path):
+    def gencase(u: float) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "gencase", "inspect", str(stab.T12),
+                               "--set", f"current.surface_velocity={u}"], capture_output=True, text=True,
+                              env=stab._env())
+
+    ok = gencase(-0.3)
+    assert ok.returncode == 0, ok.stderr
+    bad = gencase(-0.5)
+    assert bad.returncode != 0
+    msg = bad.stderr
+    assert "test12_focused_power_opposing.xml:12" in msg and "blocked by the current" in msg
+    assert "Hz" in msg and "U + c_g" in msg

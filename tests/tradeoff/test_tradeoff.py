@@ -1,0 +1,82 @@
+"""scripts/tradeoff.py: the grid, the gencase overrides of a point, the Pareto front and the
+recommendation (cheapest within 10 % of the best error), the CSV and the plot from it."""
+from __future__ import annotations
+
+import csv
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path[:0] = [str(ROOT / "gencase"), str(ROOT / "postproc")]
+spec = importlib.util.spec_from_file_location("wcf_tradeoff", ROOT / "scripts" / "tradeoff.py")
+T = importlib.util.module_from_spec(spec)
+sys.modules["wcf_tradeoff"] = T
+spec.loader.exec_module(T)
+
+
+def test_grid_is_one_axis_at_a_time_plus_the_cross():
+    prof = T.profiles()["paper"]
+    pts = T.grid(prof)
+    names = [p.name for _, p in pts]
+    assert len(names) == len(set(names))  # no duplicates
+    base = prof.base
+    for axis, p in pts:
+        if axis in ("base", "dp_x_c0", "eos_c0"):
+            continue
+        # exactly one setting differs from the base
+        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl") if getattr(p, f) != getattr(base, f)]
+        assert diff == [axis], (axis, p)
+    # 6 dp x 4 c0 cross, every pair present
+    assert {(p.dp, p.c0) for _, p in pts} >= {(d, c) for d in (0.06, 0.05, 0.04, 0.03, 0.025, 0.02)
+                                              for c in (43.8, 77.5, 109.6, 175.4)}
+    assert any(p.eos == "tait" and p.c0 == 175.4 for _, p in pts)  # Appendix A.3
+
+
+def test_point_overrides_make_a_valid_case(tmp_path):
+    from gencase.cli import main
+
+    p = T.Point(dp=0.06, c0=43.8, inlet="exact", damping_m=6.0, t_focus=10.0, t_end=0.2)
+    assert p.length() == pytest.approx(16.98)  # 283 dp: gencase needs L/dp whole
+    argv = [str(T.CASES["test03"]), str(tmp_path / "c")]
+    for o in p.overrides():
+        argv += ["--set", o]
+    assert main(argv) == 0
+    import json
+
+    doc = json.loads((tmp_path / "c" / "case.json").read_text())
+    assert doc["config"]["open_boundary"]["inlet_model"] == "exact"
+    assert doc["flume"]["damping"]["x0"] == 11.0 and doc["waves"]["t_focus"] == 10.0
+    with pytest.raises(ValueError, match="inlet"):
+        T.Point(dp=0.02, c0=109.6, inlet="h7").overrides()
+
+
+def _rows(pairs):
+    return [{"status": "done", "wall_s": w, "rmse_mean": e, "rmse_eta": e, "point": f"p{i}", "axis": "a",
+             "dp": 0.1, "c0": 1, "eos": "morris", "inlet": "h3", "damping_m": 6, "cfl": 0.2, "case": "test03",
+             "card": "cpu"} for i, (w, e) in enumerate(pairs)]
+
+
+def test_pareto_and_recommendation():
+    rows = _rows([(10, 0.050), (20, 0.040), (15, 0.060), (40, 0.0365), (80, 0.0350), (30, 0.045)])
+    rows.append({"status": "failed", "wall_s": 1, "rmse_mean": 0.001})  # failures are never on the front
+    front = T.pareto(rows)
+    assert [(r["wall_s"], r["rmse_mean"]) for r in front] == [(10, 0.05), (20, 0.04), (40, 0.0365), (80, 0.035)]
+    rec = T.recommend(rows)  # best 0.035: within 10 % means <= 0.0385: the cheapest is 40 s
+    assert rec["wall_s"] == 40
+    assert T.recommend(rows, within=0.2)["wall_s"] == 20  # <= 0.042
+
+
+def test_csv_roundtrip_and_plot(tmp_path):
+    rows = _rows([(10, 0.05), (20, 0.04)])
+    path = tmp_path / "t.csv"
+    T.write_csv(path, rows)
+    back = T.read_csv(path)
+    assert list(back[0]) == T.COLUMNS and len(back) == 2
+    png = T.plot(path, tmp_path / "t.png")
+    assert png.stat().st_size > 10_000
+    T.write_csv(path, [{**rows[0], "status": "failed"}])
+    with pytest.raises(ValueError, match="no finished point"):
+        T.plot(path, tmp_path / "u.png")
