@@ -108,7 +108,8 @@ set(WCF_TEST_SOURCES
   tests/test_open_boundary_run.cpp
   tests/test_restart.cpp)
 if(WCF_HAVE_CUDA)
-  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp tests/test_cuda_obc.cpp)
+  list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp tests/test_cuda_obc.cpp
+    tests/test_cuda_restart.cpp)
 endif()
 # replay of the fuzzing corpus and regressions (engine/fuzz, docs/fuzzing.md)
 list(APPEND WCF_TEST_SOURCES tests/test_fuzz_regressions.cpp)

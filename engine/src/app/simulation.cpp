@@ -254,10 +254,13 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
                   static_cast<unsigned long long>(solver->step_count()),
                   static_cast<unsigned long long>(ck.driver.n_snapshots), solver->name().c_str(),
                   used_threads, ck.backend.c_str(), ck.threads,
-                  ck.threads != used_threads || ck.backend != solver->name()
+                  ck.backend != solver->name() ||
+                          (solver->name() == "cpu" && ck.threads != used_threads)
                       ? "; not bit-identical to an uninterrupted run (another thread count or "
                         "backend): equal within round-off only"
-                      : "");
+                      : solver->name() == "cuda"
+                            ? "; bit-identical to an uninterrupted run on the same GPU model"
+                            : "");
     try {
       log->message(buf);
     } catch (const OutputError& e) {

@@ -1172,6 +1172,126 @@ class SolverCuda final : public Solver {
     return c;
   }
   std::string name() const override { return "cuda"; }
+
+  // ---- checkpoint / restart (core/solver.h SolverState; docs/engine.md "Restart").
+  // The state between steps is the live slots [0, n_live) in the device's order (active by the
+  // last sort, then the inactive reservoir) and the control block's counters: the life cycle
+  // and the stable radix sort at the start of the next step depend only on these (dead slots
+  // are never read: every kernel skips a >= n_live and the creation of a buffer particle
+  // writes all its fields), so restoring them continues bit for bit on the same card.
+  bool supports_restart() const override { return true; }
+
+  void save(SolverState& s) override {
+    require_current("save()");  // no look-ahead step pending: t, step and the arrays agree
+    const Control& k = *ctl_h_;
+    const std::size_t na = k.n_act, nl = k.n_live;
+    download_slots(s.active, 0, na);
+    download_slots(s.inactive, na, nl);
+    s.t = t_;
+    s.step = step_;
+    s.created = k.created;
+    s.removed = k.removed;
+    s.next_id = k.next_id;
+    s.counters = open_boundary_counters();
+    s.last_dt = k.absorb_dt;
+    for (int z = 0; z < 2; ++z) {
+      s.absorb_h0[z] = obc_p_.h0[z];
+      s.absorb_target0[z] = obc_p_.target0[z];
+    }
+  }
+
+  void restore(const SolverState& s) override {
+    auto fail = [](const std::string& what) { throw InputError("restart state: " + what); };
+    require_current("restore()");
+    if (!(std::isfinite(s.t) && s.t >= 0)) fail("time " + std::to_string(s.t) + " is not finite and >= 0");
+    if (s.active.size() == 0) fail("no particles");
+    const std::size_t live = s.active.size() + s.inactive.size();
+    if (!obc_ && s.inactive.size() != 0)
+      fail(std::to_string(s.inactive.size()) +
+           " inactive buffer particles, but this case has open_boundaries = off");
+    if (!obc_ && s.active.size() != n_)
+      fail(std::to_string(s.active.size()) + " particles, but the case has " + std::to_string(n_) +
+           " (open_boundaries = off: the CUDA backend holds exactly the case's particles)");
+    if (live > n_)
+      fail(std::to_string(live) + " particles (active + inactive reservoir), more than the " +
+           std::to_string(n_) + " slots of the CUDA backend for this case");
+    std::uint64_t max_id = 0;
+    for (std::size_t i = 0; i < s.active.size(); ++i) {
+      if (s.active.type[i] >= kNumTypes)
+        fail("particle " + std::to_string(i) + " has type " + std::to_string(s.active.type[i]));
+      max_id = std::max<std::uint64_t>(max_id, s.active.id[i]);
+    }
+    for (std::size_t i = 0; i < s.inactive.size(); ++i) {
+      if (s.inactive.type[i] != kInlet && s.inactive.type[i] != kOutlet)
+        fail("inactive particle " + std::to_string(i) + " has type " +
+             std::to_string(s.inactive.type[i]) + " (expected 2 or 3)");
+      max_id = std::max<std::uint64_t>(max_id, s.inactive.id[i]);
+    }
+    if (obc_ && s.next_id <= max_id)
+      fail("next id " + std::to_string(s.next_id) + " is not above the largest id " +
+           std::to_string(max_id));
+    if (obc_ && s.next_id > 0x100000000ull) fail("next id " + std::to_string(s.next_id) + " exceeds 32 bits");
+    // The mass counters are whole numbers of fluid particles on the device (exact counts).
+    std::uint64_t cnt[2][2] = {{0, 0}, {0, 0}};
+    for (int z = 0; z < 2; ++z)
+      for (int io = 0; io < 2; ++io) {
+        const double m = io == 0 ? s.counters.mass_in[z] : s.counters.mass_out[z];
+        const double c = cfg_.mass_fluid > 0 ? m / cfg_.mass_fluid : 0.0;
+        if (!(std::isfinite(c) && c >= 0 && c < 9.0e15 &&
+              std::fabs(c - std::nearbyint(c)) <= 1e-3))
+          fail(std::string(io == 0 ? "mass_in" : "mass_out") + "[" + std::to_string(z) + "] = " +
+               std::to_string(m) + " kg/m is not a whole number of fluid particle masses (" +
+               std::to_string(cfg_.mass_fluid) + " kg/m)");
+        cnt[z][io] = static_cast<std::uint64_t>(std::llround(c));
+      }
+
+    ParticleSet all = s.active;  // the slots: active, reservoir, free (zeros)
+    for (std::size_t i = 0; i < s.inactive.size(); ++i) all.append_from(s.inactive, i);
+    all.resize(n_);
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.type[i] == kBoundary) all.vx[i] = all.vz[i] = 0.f;  // as the constructor
+    upload_state(all);
+    ps_ = s.active;
+    for (std::size_t i = 0; i < ps_.size(); ++i)
+      if (ps_.type[i] == kBoundary) ps_.vx[i] = ps_.vz[i] = 0.f;
+    if (obc_) check(cudaMemset(blocked_.ptr, 0, kMaxCandidates * sizeof(int)), "memset");
+
+    t_ = s.t;
+    step_ = s.step;
+    dt_last_ = s.last_dt;  // (batch length estimate only)
+    count_ = pos_ = 0;
+    Control& k = *ctl_h_;
+    k.t = s.t;
+    k.step = s.step;
+    k.n_act = static_cast<unsigned int>(s.active.size());
+    k.n_live = static_cast<unsigned int>(live);
+    k.n_cand = 0;
+    if (obc_) {
+      k.created = s.created;
+      k.removed = s.removed;
+      k.next_id = s.next_id;
+    }
+    for (int z = 0; z < 2; ++z) {
+      k.cnt_in[z] = cnt[z][0];
+      k.cnt_out[z] = cnt[z][1];
+      k.eta_raw[z] = s.counters.eta_raw[z];
+      k.eta_filtered[z] = s.counters.eta_filtered[z];
+      k.du[z] = s.counters.du[z];
+    }
+    k.absorb_dt = s.last_dt;
+    k.next_k = next_output_after(s.t);
+    if (absorbing_) {  // reference levels: kernel parameters, so the graph is captured again
+      for (int z = 0; z < 2; ++z) {
+        obc_p_.h0[z] = s.absorb_h0[z];
+        obc_p_.target0[z] = s.absorb_target0[z];
+      }
+      if (exec_) cudaGraphExecDestroy(exec_);
+      if (graph_) cudaGraphDestroy(graph_);
+      exec_ = nullptr;
+      graph_ = nullptr;
+      build_graph();
+    }
+  }
   std::size_t capacity() const { return n_; }
 
   std::size_t pending() const { return count_ - pos_; }
@@ -1307,6 +1427,40 @@ class SolverCuda final : public Solver {
     stat_.gx.download(ps_.gx, na);
     stat_.gz.download(ps_.gz, na);
     host_valid_ = true;
+  }
+
+  // Slots [from, to) of the current state (all fields, as ParticleSet).
+  void download_slots(ParticleSet& out, std::size_t from, std::size_t to) const {
+    const std::size_t m = to - from;
+    out.resize(m);
+    auto get = [&](void* dst, const void* src, std::size_t elem) {
+      if (m) check(cudaMemcpy(dst, static_cast<const char*>(src) + from * elem, m * elem,
+                              cudaMemcpyDeviceToHost), "download");
+    };
+    get(out.x.data(), cur_.x.ptr, sizeof(double));
+    get(out.z.data(), cur_.z.ptr, sizeof(double));
+    get(out.vx.data(), cur_.vx.ptr, sizeof(float));
+    get(out.vz.data(), cur_.vz.ptr, sizeof(float));
+    get(out.rho.data(), cur_.rho.ptr, sizeof(float));
+    get(out.id.data(), stat_.id.ptr, sizeof(std::uint32_t));
+    get(out.type.data(), stat_.type.ptr, 1);
+    get(out.gx.data(), stat_.gx.ptr, sizeof(float));
+    get(out.gz.data(), stat_.gz.ptr, sizeof(float));
+  }
+
+  // Index k of the next output time after t, for the device's stop rule: the smallest k >= 1
+  // with t < k dt_out - tol (the driver's and finish_kernel's due test) at most
+  // finish_kernel's floor((t + tol) / dt_out) + 1. (Should the two differ by round-off, the
+  // smaller only makes a batch stop one step early, which changes no result.)
+  unsigned long long next_output_after(double t) const {
+    const double dt_out = ctl_h_->dt_out, tol = ctl_h_->tol_out;
+    if (!(dt_out > 0) || !(dt_out < 1e300)) return 1;
+    const double f = std::floor((t + tol) / dt_out) + 1.0;
+    if (!(f < 1.8e19)) return ~0ull;
+    const unsigned long long by_floor = std::max(1ull, static_cast<unsigned long long>(f));
+    unsigned long long k = by_floor;
+    while (k > 1 && t < static_cast<double>(k - 1) * dt_out - tol) --k;
+    return k;
   }
 
   // The gather of one force evaluation, in the selected layout (1 or 3 threads per particle).

@@ -47,6 +47,9 @@ struct CudaOptions {
 // make_cpu_solver. With open boundaries the device holds a fixed capacity of particle slots
 // (initial particles incl. the inactive reservoir + max(25 %, 4096)); exceeding it, or more
 // than 16384 refills in one step, throws std::runtime_error from step().
+// Checkpoint / restart (Solver::save / restore, docs/engine.md "Restart"): save() when no
+// look-ahead step is pending (as particles()), the live slots in device order; restore() into a
+// solver built from the same case; bit-identical continuation on the same GPU model.
 std::unique_ptr<Solver> make_cuda_solver(const RunConfig& cfg, ParticleSet particles,
                                          const CudaOptions& opt = CudaOptions{},
                                          const OpenBoundaryInputs& obc = OpenBoundaryInputs{});
