@@ -13,14 +13,16 @@ Measures (all from the engine's own outputs except the memory, sampled from /pro
   gauge of postproc, away from the buffers and the damping zone), its trend over the second half;
 - particle counts: fluid, active buffer and inactive reservoir, first/min/max/last;
 - memory: the engine's VmRSS sampled every 0.2 s; growth from 10 % of the run to the end;
-- time per step: wall time per step from log.csv, mean over the last 10 % of the rows over the
-  mean over 10 %-20 % (the first rows include start-up).
+- time per step: the engine's CPU time (utime + stime from /proc) per step over each output
+  interval, mean over the last 10 % of the rows over the mean over 10 %-20 % (the first rows
+  include start-up); the wall time per step is in the table too (it follows other load).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 import threading
@@ -83,27 +85,34 @@ class SoakSummary:
     rss_mb_early: float
     rss_mb_end: float
     rss_growth: float           # (rss_end - rss_early) / rss_early
-    step_time_growth: float     # per-step wall time, last 10 % over 10-20 %
+    step_time_growth: float     # engine CPU time per step (wall if unknown), last 10 % over 10-20 %
 
 
-def sample_rss(pid: int, out: list[tuple[float, float]], stop: threading.Event) -> None:
-    """VmRSS [MB] of process pid every 0.2 s until stop is set or the process ends."""
+def sample_rss(pid: int, out: list[tuple[float, float, float]], stop: threading.Event) -> None:
+    """(wall s, VmRSS MB, CPU s = utime + stime) of process pid every 0.2 s until stop is set or
+    the process ends."""
     t0 = time.monotonic()
     status = Path(f"/proc/{pid}/status")
+    stat = Path(f"/proc/{pid}/stat")
+    tick = os.sysconf("SC_CLK_TCK")
     while not stop.is_set():
         try:
+            rss = math.nan
             for line in status.read_text().splitlines():
                 if line.startswith("VmRSS:"):
-                    out.append((time.monotonic() - t0, float(line.split()[1]) / 1024.0))
+                    rss = float(line.split()[1]) / 1024.0
                     break
-        except OSError:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            cpu = (int(fields[11]) + int(fields[12])) / tick  # utime, stime (fields 14, 15)
+            out.append((time.monotonic() - t0, rss, cpu))
+        except (OSError, IndexError, ValueError):
             return
         stop.wait(0.2)
 
 
-def run_engine(engine: Path, case_dir: Path, backend: str) -> tuple[int, float, list[tuple[float, float]]]:
+def run_engine(engine: Path, case_dir: Path, backend: str) -> tuple[int, float, list[tuple[float, float, float]]]:
     """Runs the engine, sampling its memory; returns (exit status, wall s, rss samples)."""
-    rss: list[tuple[float, float]] = []
+    rss: list[tuple[float, float, float]] = []
     stop = threading.Event()
     t0 = time.monotonic()
     with open(case_dir / "engine.log", "w") as log:
@@ -136,7 +145,7 @@ def level_stations(conf_path: Path) -> np.ndarray:
     return x0 + (x1 - x0) * np.linspace(0.1, 0.9, 12)
 
 
-def soak_table(case_dir: Path, rss: Sequence[tuple[float, float]]) -> pd.DataFrame:
+def soak_table(case_dir: Path, rss: Sequence[tuple[float, float, float]]) -> pd.DataFrame:
     """One row per output: t, fluid volume, mean level, counts, time per step, rss near then."""
     conf = read_run_conf(case_dir / "run.conf")
     params = KernelParams.from_conf(conf)
@@ -159,19 +168,28 @@ def soak_table(case_dir: Path, rss: Sequence[tuple[float, float]]) -> pd.DataFra
     if rss:
         rt = np.array([r[0] for r in rss])
         rm = np.array([r[1] for r in rss])
+        rc = np.array([r[2] for r in rss])
         table["rss_mb"] = np.interp(table["wall_s"], rt, rm)
+        # CPU seconds of the engine per step over each output interval (less sensitive to other
+        # load on the machine than the wall time per step)
+        cpu = np.interp(table["wall_s"], rt, rc)
+        dstep = np.diff(log["step"].to_numpy(), prepend=np.nan)
+        table["cpu_per_step_s"] = np.diff(cpu, prepend=np.nan) / np.where(dstep > 0, dstep, np.nan)
     else:
         table["rss_mb"] = math.nan
+        table["cpu_per_step_s"] = math.nan
     return table
 
 
-def summarise(name: str, table: pd.DataFrame, rss: Sequence[tuple[float, float]], dp: float,
+def summarise(name: str, table: pd.DataFrame, rss: Sequence[tuple[float, float, float]], dp: float,
               backend: str, wall: float, rc: int) -> SoakSummary:
     t = table["time"].to_numpy()
     v = table["volume"].to_numpy()
     lv = table["mean_level"].to_numpy()
     ok = np.isfinite(lv)
-    st = table["step_time_s"].to_numpy()
+    st = table["cpu_per_step_s"].to_numpy()
+    if not np.isfinite(st).any():
+        st = table["step_time_s"].to_numpy()
     n = len(st)
     early = st[max(1, n // 10): max(2, n // 5)]
     late = st[-max(1, n // 10):]
