@@ -24,6 +24,7 @@ add_library(wcf_core STATIC
   src/io/atomic_file.cpp
   src/io/checkpoint.cpp
   src/io/inlet_series.cpp
+  src/io/probes.cpp
   src/backend/cpu/solver_cpu.cpp
   src/app/simulation.cpp)
 target_include_directories(wcf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -106,7 +107,8 @@ set(WCF_TEST_SOURCES
   tests/test_damping.cpp
   tests/test_open_boundary.cpp
   tests/test_open_boundary_run.cpp
-  tests/test_restart.cpp)
+  tests/test_restart.cpp
+  tests/test_probe.cpp)
 if(WCF_HAVE_CUDA)
   list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp tests/test_cuda_obc.cpp
     tests/test_cuda_restart.cpp)

@@ -118,7 +118,7 @@ TEST(RunCase, BadInputExitsWithTwo) {
   }
   std::ostringstream err;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err), kExitBadInput);
-  EXPECT_NE(err.str().find("run.conf:48: unknown key 'bogus'"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("run.conf:50: unknown key 'bogus'"), std::string::npos) << err.str();
   // mDBC without ghost offsets in the particle file
   write_run_conf(dir, c);
   write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, 0, 0);

@@ -58,6 +58,8 @@ outlet_absorption = none
 inlet_absorption = none
 absorption_strip = 0
 absorption_tau = 0
+probes_file = none
+probe_dt = 0
 )";
 
 std::string error_of(const std::string& text) {
@@ -97,13 +99,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:49:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:51:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:49:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:51:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -127,7 +129,7 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:49:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:51:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {

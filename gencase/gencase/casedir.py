@@ -22,7 +22,7 @@ from gencase.errors import CaseError, Origin
 from gencase.geometry import ParticleSet, generate
 from gencase.particles_io import Snapshot, write_snapshot
 from gencase.resolve import Resolved
-from gencase.runconf import format_run_conf
+from gencase.runconf import PROBES_FILE, format_probes, format_run_conf
 from gencase.xmlcase import ParsedCase
 
 PARTICLES_FILE = "particles.bin"
@@ -113,7 +113,8 @@ def case_json(case: ParsedCase, res: Resolved, ps: ParticleSet, extra_files: lis
         "current": _jsonable(cfg.current),
         "gauges": [_jsonable(gauge) for gauge in cfg.gauges],
         "files": {"particles": PARTICLES_FILE, "run_conf": "run.conf", "case_xml": "case.xml",
-                  "sea": extra_files},
+                  "sea": extra_files,
+                  "probes": PROBES_FILE if cfg.run.probe_dt > 0 else None},
     }
 
 
@@ -184,6 +185,8 @@ def write_case_dir(case: ParsedCase, res: Resolved, outdir: str | Path, force: b
         set_initial_current(res, ps)
         write_snapshot(tmp / PARTICLES_FILE, snapshot_of(ps, res.config.physics.boundary == "mdbc"))
         (tmp / "run.conf").write_text(format_run_conf(res, PARTICLES_FILE, tuple(extra)), encoding="utf-8")
+        if res.config.run.probe_dt > 0:
+            (tmp / PROBES_FILE).write_text(format_probes(res), encoding="utf-8")
         (tmp / "case.xml").write_bytes(case.source)
         doc = case_json(case, res, ps, extra)
         (tmp / "case.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")

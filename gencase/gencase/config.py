@@ -125,11 +125,13 @@ class RunConfig:
     rho_min_ratio: float = 0.7  # instability: fluid density below rho_min_ratio * rho0 (DualSPHysics 700)
     rho_max_ratio: float = 1.3  # instability: fluid density above rho_max_ratio * rho0 (DualSPHysics 1300)
     threads: int = 0  # OpenMP threads (0 = all cores)
+    probe_dt: float = 0.0  # in-run probe interval [s]: the engine samples the gauges into out/probes.csv; 0 = none
 
 
 @dataclass(frozen=True)
 class GaugeConfig:
-    """A probe for postproc. x, z in the engine frame; z required for kind velocity."""
+    """A gauge: measured by postproc from snapshots and, with run.probe_dt > 0, sampled by the engine
+    (CASE_DIR/probes.csv, out/probes.csv). x, z in the engine frame; z required for kind velocity."""
 
     name: str
     x: float

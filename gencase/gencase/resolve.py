@@ -16,6 +16,7 @@ from gencase.xmlcase import ParsedCase
 
 REL_TOL = 1e-6  # lengths must be whole multiples of dp within this relative tolerance
 MAX_OUTPUTS = 1_000_000
+MAX_PROBE_ROWS = 10_000_000
 MAX_INLET_SECTIONS = 16  # the engine's kMaxInletSections (engine/src/physics/inlet_profile.h)
 COEFH_RANGE = (0.5, 4.0)  # h = coefh sqrt(2) dp: a kernel support 2h of 1.4 to 11 dp
 _NAME = re.compile(r"^[A-Za-z0-9_.\-]{1,64}$")
@@ -239,6 +240,12 @@ def _check_open_damping_run(case: ParsedCase, length: float) -> tuple[Optional[f
     _require(case, "run.rho_min_ratio", 0 < run.rho_min_ratio < 1, "rho_min_ratio must be in (0, 1)")
     _require(case, "run.rho_max_ratio", run.rho_max_ratio > 1, "rho_max_ratio must be > 1")
     _require(case, "run.threads", 0 <= run.threads <= 4096, "threads must be between 0 and 4096")
+    _require(case, "run.probe_dt", 0 <= run.probe_dt <= run.t_end, "probe_dt must be >= 0 and <= t_end")
+    if run.probe_dt > 0:
+        _require(case, "run.probe_dt", run.t_end / run.probe_dt <= MAX_PROBE_ROWS,
+                 f"t_end/probe_dt gives more than {MAX_PROBE_ROWS} probe rows")
+        _require(case, "run.probe_dt", len(case.config.gauges) > 0,
+                 "probe_dt > 0 samples the gauges in the run, but the case has no <gauges>")
     return x0, x1
 
 

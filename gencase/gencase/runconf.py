@@ -19,7 +19,22 @@ KEYS: tuple[str, ...] = (
     "damping_components",
     # absorbing (Flather) open boundaries
     "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau",
+    # section 2.2: in-run probes
+    "probes_file", "probe_dt",
 )
+
+
+#: The probe list of a case directory (docs/formats.md section 2.2), written when run.probe_dt > 0.
+PROBES_FILE = "probes.csv"
+
+
+def format_probes(res: Resolved) -> str:
+    """The text of probes.csv: header ``name,kind,x,z``, one gauge a line (z empty for eta)."""
+    lines = ["name,kind,x,z"]
+    for g in res.config.gauges:
+        z = "" if g.kind == "eta" or g.z is None else _f(g.z)
+        lines.append(f"{g.name},{g.kind},{_f(g.x)},{z}")
+    return "\n".join(lines) + "\n"
 
 
 def _f(v: float) -> str:
@@ -85,6 +100,8 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
         "inlet_absorption": res.inlet_absorption,
         "absorption_strip": _f(res.absorption_strip),
         "absorption_tau": _f(res.absorption_tau),
+        "probes_file": PROBES_FILE if run.probe_dt > 0 else "none",
+        "probe_dt": _f(run.probe_dt),
     })
     assert tuple(values) == KEYS
     return values

@@ -60,6 +60,8 @@ def cmd_gauges(args: argparse.Namespace) -> int:
     from .plot import meta_path
 
     case_dir = Path(args.case_dir)
+    if args.probes:
+        return _gauges_from_probes(case_dir, args)
     snaps = _case_snapshots(case_dir)
     params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
     gauges = [eta_gauge(x) for x in args.eta or []] + [velocity_gauge(x, z) for x, z in args.vel or []]
@@ -79,6 +81,28 @@ def cmd_gauges(args: argparse.Namespace) -> int:
     meta_path(out).write_text(json.dumps(method_metadata(params, method, gauges), indent=2) + "\n",
                               encoding="utf-8")
     print(f"wrote {out} ({len(df)} snapshots, {len(gauges)} gauges)")
+    return 0
+
+
+def _gauges_from_probes(case_dir: Path, args: argparse.Namespace) -> int:
+    """``gauges --probes``: the engine's in-run probes (out/probes.csv) as a gauge CSV."""
+    from .probes import PROBES_CSV, ProbesError, read_probes_csv
+
+    if args.eta or args.vel:
+        raise CliError("--probes reads the gauges the engine sampled (out/probes.csv); "
+                       "--eta/--vel need snapshots")
+    path = case_dir / PROBES_CSV
+    if not path.exists():
+        raise CliError(f"{path}: no in-run probes (generate the case with <run probe_dt=...> > 0 and "
+                       "<gauges>, then run the engine)")
+    try:
+        df = read_probes_csv(path)
+    except ProbesError as e:
+        raise CliError(str(e)) from None
+    out = Path(args.out) if args.out else case_dir / "gauges.csv"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(out, index=False, float_format="%.9g")
+    print(f"wrote {out} ({len(df)} probe times, from {path})")
     return 0
 
 
@@ -266,6 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "exact on a perfect lattice; docs/postproc.md)")
     g.add_argument("--dz-over-dp", type=float, default=0.125,
                    help="step up the vertical line, in units of dp (default 0.125)")
+    g.add_argument("--probes", action="store_true",
+                   help="instead of gauging snapshots, convert the engine's in-run probes "
+                        "CASE_DIR/out/probes.csv (same methods; columns time, eta:NAME, u:NAME, w:NAME)")
     g.set_defaults(func=cmd_gauges)
 
     pl = sub.add_parser("plot", help="plot a gauge CSV into a PNG",

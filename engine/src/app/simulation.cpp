@@ -20,6 +20,7 @@
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
 #include "io/inlet_series.h"
+#include "io/probes.h"
 #include "io/run_log.h"
 #include "io/snapshot.h"
 #include "physics/guards.h"
@@ -107,6 +108,7 @@ std::uint64_t case_hash(const std::string& case_dir, const RunConfig& cfg) {
     if (!cfg.inlet_file.empty()) files.push_back((dir / cfg.inlet_file).string());
     if (!cfg.current_file.empty()) files.push_back((dir / cfg.current_file).string());
   }
+  if (!cfg.probes_file.empty()) files.push_back((dir / cfg.probes_file).string());
   return hash_files(files);
 }
 
@@ -172,11 +174,13 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   OpenBoundaryInputs obc;
   const fs::path dir(case_dir);
   std::uint64_t chash = 0;
+  std::vector<ProbeSpec> probes;  // empty: no probes (probes_file = none)
   try {
     if (!fs::is_directory(dir)) throw InputError(case_dir + ": not a directory");
     cfg = read_run_config((dir / "run.conf").string());
     ps = load_particles(cfg, (dir / cfg.particles_file).string());
     obc = read_open_boundary_inputs(cfg, case_dir);
+    if (!cfg.probes_file.empty()) probes = read_probes((dir / cfg.probes_file).string());
     if (opt.backend != "cpu" && opt.backend != "cuda")
       throw InputError("--backend: expected 'cpu' or 'cuda', got '" + opt.backend + "'");
 #ifndef WCF_HAVE_CUDA
@@ -202,6 +206,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   const fs::path out = dir / "out";
   std::unique_ptr<RunLog> log;
   std::unique_ptr<Solver> solver;
+  ProbeLog probe_log;
   const std::string ck_path = (out / "checkpoint.bin").string();
   Checkpoint ck;
   const bool resumed = opt.restart;
@@ -232,6 +237,18 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
       if (!solver->supports_restart())
         throw InputError("--restart: restart is not supported by backend " + solver->name());
       solver->restore(ck.solver);
+    }
+    if (!probes.empty() && !solver->supports_probes())
+      throw InputError("run.conf: probes_file = " + cfg.probes_file +
+                       ": in-run probes are not supported by backend " + solver->name() +
+                       " (yet); run with --backend cpu, or regenerate the case with "
+                       "<run probe_dt=\"0\"/> and gauge the snapshots with postproc");
+    if (!probes.empty()) {
+      if (resumed) probe_log.open_resumed(out.string(), probes, solver->time());
+      else probe_log.open(out.string(), probes);
+    } else if (!resumed) {
+      std::error_code ec;
+      fs::remove(out / "probes.csv", ec);  // a series of an earlier run with probes
     }
   } catch (const InputError& e) {
     err << "wcf-engine: error: " << e.what() << '\n';
@@ -301,6 +318,13 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
                     cfg.absorption_tau, std::sqrt(cfg.gravity / cfg.still_water_level));
       log->message(buf);
     }
+    if (!probes.empty()) {
+      std::snprintf(buf, sizeof buf,
+                    "probes: %zu from %s sampled every %g s into out/probes.csv (the step that "
+                    "reaches or crosses each k * probe_dt)",
+                    probes.size(), cfg.probes_file.c_str(), cfg.probe_dt);
+      log->message(buf);
+    }
     if (cfg.damping) {
       std::snprintf(buf, sizeof buf, "damping zone: x0 = %g m, x1 = %g m, beta = %g 1/s, components %s",
                     cfg.damping_x0, cfg.damping_x1, cfg.damping_beta,
@@ -339,6 +363,21 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     ck = Checkpoint{};  // (free the particle copies)
   }
   std::uint64_t ck_step = resumed ? solver->step_count() : ~0ull;  // step of the last checkpoint
+  // Probe j is due at j * probe_dt; the step that reaches or crosses it samples (as outputs).
+  const double tol_probe = 1e-9 * cfg.probe_dt;
+  auto probe_index_after = [&](double t) {
+    return static_cast<std::uint64_t>(std::floor((t + tol_probe) / cfg.probe_dt)) + 1;
+  };
+  std::uint64_t next_probe = probes.empty() ? 0 : (resumed ? probe_index_after(solver->time()) : 0);
+  std::vector<double> probe_values;
+  auto sample = [&]() {
+    if (probes.empty()) return;
+    const double t = solver->time();
+    if (t < next_probe * cfg.probe_dt - tol_probe) return;
+    solver->sample_probes(probes, probe_values);
+    probe_log.row(t, probe_values);
+    next_probe = probe_index_after(t);
+  };
 
   auto write_row = [&]() {
     const auto c = solver->particles().count_by_type();
@@ -391,6 +430,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   auto write_ckpt = [&]() {
     if (!solver->supports_restart() || ck_step == solver->step_count()) return;
     if (opt.fsync) log->sync();
+    if (opt.fsync && !probes.empty()) probe_log.sync();
     Checkpoint c;
     c.case_hash = chash;
     c.backend = solver->name();
@@ -435,6 +475,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
 
   try {
     if (!resumed) {
+      sample();
       write_snap();
       write_row();
       write_ckpt();
@@ -457,6 +498,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
       }
       last_dt = rep.dt;
       const double t = solver->time();
+      sample();  // before the snapshot and checkpoint of this step
       if (t >= next_k * cfg.dt_out - tol_out) {
         write_snap();
         write_row();

@@ -147,7 +147,9 @@ const std::vector<std::string>& run_config_keys() {
       "damping",       "damping_x0",  "damping_x1",     "damping_beta",
       "damping_components",
       // absorbing (Flather) open boundaries
-      "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau"};
+      "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau",
+      // section 2.2: in-run probes
+      "probes_file", "probe_dt"};
   return keys;
 }
 
@@ -298,6 +300,13 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
     if (!(c.still_water_level > 0))
       r.fail("still_water_level", "expected a depth > 0 with absorbing open boundaries (sqrt(g/d))");
   }
+  c.probes_file = optional_file("probes_file");
+  c.probe_dt = r.non_negative("probe_dt");
+  if (c.probes_file.empty() && c.probe_dt != 0)
+    r.fail("probe_dt", "expected 0 when probes_file = none");
+  if (!c.probes_file.empty() && !(c.probe_dt > 0))
+    r.fail("probe_dt", "expected a sampling interval > 0 with a probes_file");
+  if (c.probe_dt > c.t_end) r.fail("probe_dt", "expected probe_dt <= t_end");
   return c;
 }
 
@@ -335,6 +344,7 @@ std::string format_run_config(const RunConfig& c) {
     << "\noutlet_absorption = " << (c.outlet_absorption ? "flather" : "none")
     << "\ninlet_absorption = " << (c.inlet_absorption ? "flather" : "none")
     << "\nabsorption_strip = " << c.absorption_strip << "\nabsorption_tau = " << c.absorption_tau
+    << "\nprobes_file = " << file_or_none(c.probes_file) << "\nprobe_dt = " << c.probe_dt
     << "\n";
   return f.str();
 }

@@ -58,6 +58,9 @@ struct RunConfig {
   bool outlet_absorption = false, inlet_absorption = false;
   double absorption_strip = 0;  // width Ws of the level-measuring strip next to a buffer [m]
   double absorption_tau = 0;    // low-pass time constant of the measured level [s] (0: none)
+  // In-run probes (formats.md section 2.2; docs/engine.md "Probes").
+  std::string probes_file;  // "" when none (no probes)
+  double probe_dt = 0;      // sampling interval [s]; 0 exactly when probes_file is none
 };
 
 // s without leading and trailing white space (shared by the text readers of the case directory).

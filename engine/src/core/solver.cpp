@@ -23,4 +23,8 @@ void Solver::restore(const SolverState&) {
   throw std::runtime_error("restart is not supported by backend " + name());
 }
 
+void Solver::sample_probes(const std::vector<ProbeSpec>&, std::vector<double>&) {
+  throw std::runtime_error("probes are not supported by backend " + name());
+}
+
 }  // namespace wcf

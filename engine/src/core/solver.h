@@ -84,6 +84,16 @@ struct SolverState {
   double absorb_target0[2] = {0, 0};  // target levels at t = 0
 };
 
+// An in-run probe (docs/engine.md "Probes"; physics/probe.h): a surface-elevation gauge at x
+// or a velocity gauge at (x, z), engine frame.
+struct ProbeSpec {
+  enum class Kind { eta, velocity };
+  std::string name;
+  Kind kind = Kind::eta;
+  double x = 0, z = 0;  // z: velocity probes only
+  int values() const { return kind == Kind::eta ? 1 : 2; }  // eta | u, w
+};
+
 struct StepReport {
   double dt = 0;           // step taken
   double dt_cfl = 0;       // CFL step before clamping to dt_limit
@@ -118,6 +128,13 @@ class Solver {
   // Replace the state of a solver constructed from the same case. Throws InputError when the
   // state does not fit this solver's case (types, open boundaries off but a reservoir, ...).
   virtual void restore(const SolverState& in);
+  // In-run probes. A backend that overrides sample_probes returns true here; the default
+  // sample_probes throws std::runtime_error "probes are not supported by backend NAME".
+  virtual bool supports_probes() const { return false; }
+  // Sample every probe at the current state (between steps): `out` gets, in `probes` order,
+  // eta = z_surface - still_water_level [m] for an eta probe and u, w [m/s] for a velocity
+  // probe (ProbeSpec::values() numbers each); NaN where the probe is dry / has no fluid.
+  virtual void sample_probes(const std::vector<ProbeSpec>& probes, std::vector<double>& out);
 };
 
 }  // namespace wcf

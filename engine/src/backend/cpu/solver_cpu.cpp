@@ -13,6 +13,7 @@
 #include "physics/open_boundary.h"
 #include "physics/open_boundary_setup.h"
 #include "physics/physics_params.h"
+#include "physics/probe.h"
 #include "physics/symplectic.h"
 #include "physics/timestep.h"
 
@@ -55,6 +56,8 @@ class SolverCpu final : public Solver {
     // Cell side 2h (1 + 1e-6): the tiny margin keeps the 3x3 stencil exact under rounding.
     cells_.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
                      2.0 * cfg.h * (1.0 + 1e-6));
+    probe_cells_.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
+                           2.0 * cfg.h * (1.0 + 1e-6));
     lim_.xmin = cfg.domain_xmin;
     lim_.xmax = cfg.domain_xmax;
     lim_.zmin = cfg.domain_zmin;
@@ -142,6 +145,40 @@ class SolverCpu final : public Solver {
   }
 
   const ParticleSet& particles() override { return ps_; }
+
+  // In-run probes (physics/probe.h) at the state between steps: a cell list of the current
+  // positions of its own (the step's list is from before the corrector moved the particles).
+  bool supports_probes() const override { return true; }
+  void sample_probes(const std::vector<ProbeSpec>& probes, std::vector<double>& out) override {
+    probe_cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
+    ProbeCloud c;
+    c.type = ps_.type.data();
+    c.x = ps_.x.data();
+    c.z = ps_.z.data();
+    c.vx = ps_.vx.data();
+    c.vz = ps_.vz.data();
+    c.rho = ps_.rho.data();
+    c.mass = cfg_.mass_fluid;
+    c.grid = probe_cells_.view();
+    const WendlandKernel2D k = WendlandKernel2D::make(cfg_.h);
+    const ProbeMethod pm;
+    std::vector<std::size_t> offset(probes.size() + 1, 0);
+    for (std::size_t i = 0; i < probes.size(); ++i) offset[i + 1] = offset[i] + probes[i].values();
+    out.assign(offset.back(), 0.0);
+    const long long np = static_cast<long long>(probes.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long long i = 0; i < np; ++i) {
+      const ProbeSpec& p = probes[i];
+      if (p.kind == ProbeSpec::Kind::eta) {
+        out[offset[i]] =
+            probe_surface(c, k, p.x, cfg_.dp, cfg_.rho0, pm) - cfg_.still_water_level;
+      } else {
+        const ProbeVelocity v = probe_velocity(c, k, p.x, p.z, pm.det_min);
+        out[offset[i]] = v.u;
+        out[offset[i] + 1] = v.w;
+      }
+    }
+  }
 
   void pressure(std::vector<float>& p) override {
     p.resize(ps_.size());
@@ -627,6 +664,7 @@ class SolverCpu final : public Solver {
   ParticleSet ps_;
   Phys ph_;
   CellList cells_;
+  CellList probe_cells_;  // sample_probes only
   GuardLimits lim_{};
   double t_ = 0;
   std::uint64_t step_ = 0;
