@@ -23,36 +23,14 @@
 #include "app/simulation.h"
 #include "io/checkpoint.h"
 #include "io/snapshot.h"
+#include "restart_fixture.h"
 #include "test_util.h"
 
 using namespace wcf;
+using namespace wcf::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("wcf_restart_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
-void spit(const fs::path& p, const std::string& s) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  f << s;
-}
-
-std::vector<std::string> lines_of(const fs::path& p) {
-  std::ifstream f(p);
-  std::vector<std::string> v;
-  for (std::string l; std::getline(f, l);) v.push_back(l);
-  return v;
-}
 
 ParticleSet random_set(std::size_t n, unsigned seed, bool buffers_only) {
   ParticleSet ps;
@@ -69,109 +47,6 @@ ParticleSet random_set(std::size_t n, unsigned seed, bool buffers_only) {
   return ps;
 }
 
-void expect_same(const ParticleSet& a, const ParticleSet& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.type, b.type);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.z, b.z);
-  EXPECT_EQ(a.vx, b.vx);
-  EXPECT_EQ(a.vz, b.vz);
-  EXPECT_EQ(a.rho, b.rho);
-  EXPECT_EQ(a.gx, b.gx);
-  EXPECT_EQ(a.gz, b.gz);
-}
-
-// ------------------------------------------------------------------ a flume case on disk
-
-struct FlumeCase {
-  RunConfig cfg;
-  ParticleSet ps;
-};
-
-// Fluid [0, 1] x [0, 0.3] m at dp = 0.025 m carrying U = 0.1 m/s, bed of 5 layers under the
-// buffers too (the solver creates the buffers' lattice), a wave of 0.01 m amplitude and 1 s
-// period at the inlet, a uniform current at the outlet, Flather absorption at both ends and a
-// damping zone on vz over [0.7, 1] m.
-FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_out) {
-  FlumeCase f;
-  test::TankGeometry g;
-  g.length = 1.0;
-  g.depth = 0.3;
-  g.dp = 0.025;
-  RunConfig& c = f.cfg;
-  c = test::tank_config(g);
-  c.case_name = "restart_flume";
-  const double dp = g.dp, d = g.depth, U = 0.1;
-  const int nb = 8, nl = 5;
-  const double w = nb * dp;
-  c.domain_xmin = -w - 0.2;
-  c.domain_xmax = g.length + w + 0.2;
-  c.domain_zmin = -0.2;
-  c.domain_zmax = d + 0.4;
-  c.open_boundaries = true;
-  c.inlet_x = 0.0;
-  c.outlet_x = g.length;
-  c.buffer_layers = nb;
-  c.inlet_file = "inlet.dat";
-  c.current_file = "current.dat";
-  c.outlet_level = d;
-  c.obc_det_min = 1e-3;
-  c.damping = true;
-  c.damping_x0 = 0.7;
-  c.damping_x1 = 1.0;
-  c.damping_beta = 50;
-  c.damping_x = false;
-  c.damping_z = true;
-  c.inlet_absorption = true;
-  c.outlet_absorption = true;
-  c.absorption_strip = 0.1;
-  c.absorption_tau = 0.05;
-  c.t_end = t_end;
-  c.dt_out = dt_out;
-  c.threads = 1;
-  c.output_fields = {"x", "z", "vx", "vz", "rho", "p"};
-  const int nx = static_cast<int>(std::lround(g.length / dp));
-  const int nz = static_cast<int>(std::lround(d / dp));
-  std::uint32_t id = 0;
-  for (int j = 0; j < nz; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
-    }
-  for (int k = 0; k < nl; ++k)
-    for (int i = -nb; i < nx + nb; ++i) {
-      const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z), 0.f,
-                     float(-2.0 * z));
-    }
-  spit(dir / "run.conf", format_run_config(c));
-  write_snapshot((dir / "particles.bin").string(), f.ps, nullptr,
-                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
-  // inlet: one section, one height; zs = d + a sin(wt), u = U + a sqrt(g/d) sin(wt)
-  const double a = 0.01, om = 2 * M_PI / 1.0, T = 2.0;
-  const int rows = 101;
-  std::ostringstream in;
-  in << "# format = wcf-inlet 1\n# still_water_level = " << d << "\n# n_sections = 1\n"
-     << "# x_sections = " << -0.5 * w << "\n# n_heights = 1\n# heights = " << 0.5 * d
-     << "\n# n_rows = " << rows << "\n# t_end = " << T << "\n# columns = t zs_0 u_0_0\n"
-     << "# units = s m m/s\n";
-  char buf[128];
-  for (int r = 0; r < rows; ++r) {
-    const double t = T * r / (rows - 1);
-    std::snprintf(buf, sizeof buf, "%.9e %.9e %.9e\n", t, d + a * std::sin(om * t),
-                  U + a * std::sqrt(c.gravity / d) * std::sin(om * t));
-    in << buf;
-  }
-  spit(dir / "inlet.dat", in.str());
-  std::ostringstream cur;
-  cur << "# format = wcf-current 1\n# still_water_level = " << d
-      << "\n# kind = uniform\n# n_points = 2\n# columns = z u\n# units = m m/s\n0 " << U << "\n"
-      << d << " " << U << "\n";
-  spit(dir / "current.dat", cur.str());
-  return f;
-}
-
 RunOptions quiet(long long max_steps = -1, bool restart = false) {
   RunOptions o;
   o.threads = 1;
@@ -179,34 +54,6 @@ RunOptions quiet(long long max_steps = -1, bool restart = false) {
   o.restart = restart;
   o.progress_s = 0;
   return o;
-}
-
-std::vector<fs::path> snapshots_of(const fs::path& dir) {
-  std::vector<fs::path> v;
-  for (const auto& e : fs::directory_iterator(dir / "out"))
-    if (e.path().filename().string().rfind("snap_", 0) == 0) v.push_back(e.path());
-  std::sort(v.begin(), v.end());
-  return v;
-}
-
-// log.csv rows without the wall-time columns (wall_s, steps_per_s, interactions_per_s).
-std::vector<std::string> csv_rows_without_wall(const fs::path& p) {
-  std::vector<std::string> out;
-  for (const auto& l : lines_of(p)) {
-    std::vector<std::string> cols;
-    std::stringstream ss(l);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-    std::string r;
-    for (std::size_t i = 0; i < cols.size(); ++i)
-      if (i < 7 || i > 9) r += cols[i] + ",";
-    out.push_back(r);
-  }
-  return out;
-}
-
-std::string step_of(const std::string& row) {
-  const auto a = row.find(','), b = row.find(',', a + 1);
-  return row.substr(a + 1, b - a - 1);
 }
 
 // Run the engine executable in a child with a file size limit (SIGXFSZ ignored, as the engine
@@ -232,7 +79,7 @@ int run_with_file_size_limit(const fs::path& dir, rlim_t bytes, std::string& err
 }  // namespace
 
 TEST(Checkpoint, RoundTripAndCorruption) {
-  const fs::path dir = fresh_dir("ckpt");
+  const fs::path dir = fresh_dir("wcf_restart_ckpt");
   const std::string path = (dir / "checkpoint.bin").string();
   Checkpoint ck;
   ck.case_hash = 0x0123456789abcdefull;
@@ -333,7 +180,7 @@ TEST(Checkpoint, RoundTripAndCorruption) {
 // step 420, then restarted from the step-150 checkpoint again (as after a kill that left
 // snapshots and log rows newer than its checkpoint) up to t_end.
 TEST(Restart, FlumeWithOpenBoundariesIsBitIdentical) {
-  const fs::path a = fresh_dir("flume_a"), b = fresh_dir("flume_b");
+  const fs::path a = fresh_dir("wcf_restart_flume_a"), b = fresh_dir("wcf_restart_flume_b");
   make_flume_case(a, 0.3, 0.05);
   make_flume_case(b, 0.3, 0.05);
   std::ostringstream ea, eb1, eb2, eb3;
@@ -390,7 +237,7 @@ TEST(Restart, FlumeWithOpenBoundariesIsBitIdentical) {
 }
 
 TEST(Restart, RefusesMissingCorruptOrForeignCheckpoint) {
-  const fs::path dir = fresh_dir("refuse");
+  const fs::path dir = fresh_dir("wcf_restart_refuse");
   make_flume_case(dir, 0.02, 0.01);
   std::ostringstream e1;
   EXPECT_EQ(run_case(dir.string(), quiet(-1, true), e1), kExitBadInput);
@@ -422,7 +269,7 @@ TEST(Restart, RefusesMissingCorruptOrForeignCheckpoint) {
 }
 
 TEST(OutputFailure, FileSizeLimitStopsWithPathAndKeepsEarlierFiles) {
-  const fs::path dir = fresh_dir("fsize");
+  const fs::path dir = fresh_dir("wcf_restart_fsize");
   make_flume_case(dir, 0.05, 0.01);
   std::string err;
   ASSERT_EQ(run_with_file_size_limit(dir, 1 << 30, err), kExitOk) << err;
@@ -442,7 +289,7 @@ TEST(OutputFailure, FileSizeLimitStopsWithPathAndKeepsEarlierFiles) {
 }
 
 TEST(OutputFailure, OutputDirectoryThatIsAFile) {
-  const fs::path dir = fresh_dir("outfile");
+  const fs::path dir = fresh_dir("wcf_restart_outfile");
   make_flume_case(dir, 0.02, 0.01);
   spit(dir / "out", "not a directory\n");
   std::ostringstream err;
