@@ -122,7 +122,9 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
-PAPER_RMSE = Path(__file__).resolve().parents[2].parent / "shared" / "reference" / "paper_rmse.csv"
+# The published RMSE (Tables 2, 3, 6, 7, 8), a copy of ../shared/reference/paper_rmse.csv kept in the
+# package so that compare finds it wherever the package runs (e.g. the device machine).
+PAPER_RMSE = Path(__file__).resolve().parent / "data" / "paper_rmse.csv"
 
 
 def paper_values(case_name: str, table: Path = PAPER_RMSE) -> dict[str, float]:
@@ -132,8 +134,10 @@ def paper_values(case_name: str, table: Path = PAPER_RMSE) -> dict[str, float]:
     import pandas as pd
 
     m = re.match(r"test(\d+)", case_name)
-    if not m or not table.is_file():
+    if not m:
         return {}
+    if not table.is_file():
+        raise FileNotFoundError(f"{table}: the paper's RMSE table is missing (postproc/postproc/data)")
     paper = pd.read_csv(table, comment="#", dtype={"test": str})
     row = paper[paper["test"] == str(int(m.group(1)))]
     if row.empty:
