@@ -107,6 +107,7 @@ set(WCF_TEST_SOURCES
   tests/test_damping.cpp
   tests/test_open_boundary.cpp
   tests/test_open_boundary_run.cpp
+  tests/test_obc_lattice.cpp
   tests/test_restart.cpp
   tests/test_probe.cpp)
 if(WCF_HAVE_CUDA)

@@ -7,7 +7,8 @@
 // The depth of a point into the buffer is s = n (x_i - x): s < 0 fluid side, 0 <= s <= W in the
 // buffer, s > W beyond its far side.
 //
-// Imposed quantities: horizontal velocity (inlet series / current profile), vz = 0 (Verbrugge
+// Imposed quantities: horizontal velocity (inlet series of the innermost section / current
+// profile, uniform in x: zone_velocity), vz = 0 (Verbrugge
 // et al. 2019: imposing the vertical orbital velocity gains nothing), surface height (buffer
 // particles above it are inactive: outside the physics). Density: extrapolated from the fluid
 // at the ghost node mirrored across the interface, x_g = 2 x_i - x, z_g = z, with the
@@ -66,10 +67,20 @@ WCF_HD inline float zone_surface(const ObcState& s, int k, double x) {
 }
 
 // Imposed horizontal velocity of zone k at (x, z) (with the absorbing correction, if any).
+// Independent of x in both zones: at the inlet the series of the innermost section (the one
+// next to the interface, largest x_sections) moves the whole buffer, so each row of buffer
+// particles (fixed z, no forces) translates rigidly and stays a lattice of spacing dp with
+// period W, in any flow direction; the refill at x - n W and the recycling at x + n W then land
+// exactly on lattice sites. With the nearest section's velocity (the sections of the paper's
+// Fig. 6) the rows were sheared at every section boundary under oscillating flow, irreversibly
+// (particles crossing a boundary change velocity): after a few wave periods the rows had
+// gaps and clumps, the fluid was pulled into the gaps next to the interface and the clumps
+// entered the fluid (docs/stability.md, "Found by the soak"). The sections still set the
+// surface (zone_surface), i.e. which buffer particles are active.
 WCF_HD inline float zone_velocity(const ObcState& s, int k, double x, double z) {
+  (void)x;
   if (k == 1) return profile_linear(s.current, static_cast<float>(z)) + s.absorb_du[1];
-  const int sec = nearest_section(s.inlet, static_cast<float>(x - s.zone[0].x_iface));
-  return inlet_velocity(s.inlet, sec, static_cast<float>(z)) + s.absorb_du[0];
+  return inlet_velocity(s.inlet, s.inlet.n_sections - 1, static_cast<float>(z)) + s.absorb_du[0];
 }
 
 // Life-cycle decision of one particle between steps (docs/engine.md).
@@ -78,7 +89,9 @@ enum ObcAction : std::uint8_t {
   kObcToFluid,     // active buffer particle crossed into the fluid: becomes fluid; a new buffer
                    // particle is created at x - n W (the back of the buffer)
   kObcToBuffer,    // fluid entered a buffer below its surface: becomes buffer of that zone
-  kObcRemove,      // buffer particle beyond the far side, or fluid entering above the surface
+                   // where its site is free, else removed (obc_site_of)
+  kObcRemove,      // fluid entering above the surface: removed; active buffer particle beyond
+                   // the far side: recycled to x + n W where that site is free, else removed
   kObcDeactivate,  // active buffer particle at or above the imposed surface: becomes inactive
   kObcActivate,    // inactive buffer particle below the imposed surface: becomes active
   kObcWrap,        // inactive particle beyond either end of its buffer: shifted by W back in
@@ -133,15 +146,55 @@ WCF_HD inline ObcDecision obc_classify_inactive(const ObcState& s, std::uint8_t 
   return d;
 }
 
-// Refilling: a buffer particle that crosses into the fluid is replaced one buffer width behind
-// it only if no particle of the buffer lies within kObcRefillGap * dp of that site. On a steady
-// inflow the site is a lattice gap (its nearest neighbour is dp away) and is always filled; a
-// particle that came into the buffer from the fluid and leaves it again (oscillating flow under
-// waves, with or without a current) finds the lattice still there and is not replaced, so the
-// buffer cannot accumulate particles.
+// The lattice rule (docs/engine.md "Life cycle"). A buffer holds at most one particle per
+// lattice site: every life-cycle operation that puts a particle onto a buffer site is allowed
+// only where no buffer particle of that zone lies within kObcRefillGap * dp of it:
+//  - refill: an active buffer particle that crosses into the fluid (kObcToFluid) is replaced
+//    one buffer width behind it, x - n W;
+//  - entry: a fluid particle that enters a buffer below its surface (kObcToBuffer) becomes a
+//    buffer particle where it is; on a taken site it is removed instead (counted as mass out);
+//  - recycling: an active buffer particle beyond the far side (kObcRemove of a buffer type)
+//    is moved one buffer width forward, x + n W (the site the receding lattice vacated next to
+//    the interface), where the flow there leaves the fluid; elsewhere, or on a taken site, it
+//    is removed.
+// On a steady inflow the refill site is a lattice gap (its nearest neighbour is dp away) and
+// is always filled, and nothing enters or recycles. Under reversing flow (waves at the inlet)
+// the rule keeps the buffer at its lattice density: without it, fluid that entered the buffer
+// on the wave's backward phase kept its position on top of the receding lattice (buffer
+// particles feel no force and keep z), the buffer next to the interface grew to several
+// particles per site, and on the forward phase these clumps entered the fluid with a normal
+// (extrapolated) density, i.e. too much mass for their pressure: the column at the interface
+// sank through the bed (docs/stability.md, "Found by the soak"). Removing the lattice's own
+// particles at the far side instead of recycling them left the front of the buffer short of
+// particles after each backward phase, and the fluid was pulled into the gap.
 constexpr double kObcRefillGap = 0.75;
 
 WCF_HD inline bool obc_site_taken(double dx, double dz, double r) { return dx * dx + dz * dz < r * r; }
+
+// The buffer site that decision d of an active particle of type t at (x, z) would fill, if
+// any (the lattice rule above): returns false when the decision fills none.
+WCF_HD inline bool obc_site_of(const ObcState& s, std::uint8_t t, const ObcDecision& d, double x,
+                               double z, double& xs, double& zs) {
+  const BufferZone& b = s.zone[d.zone];
+  zs = z;
+  if (d.action == kObcToFluid) {
+    xs = x - b.normal * b.width;  // refill at the back
+    return true;
+  }
+  if (d.action == kObcToBuffer) {
+    xs = x;  // entry where it is
+    return true;
+  }
+  if (d.action == kObcRemove && t != kFluid) {
+    xs = x + b.normal * b.width;  // recycling to the front, only where the flow there leaves
+    // the fluid (n u < 0). With a velocity uniform in x that is the flow that carried it past
+    // the far side; the test matters if the velocity depends on x: a particle recycled into an
+    // entering flow would cross into the fluid at once while its refill left the far side again
+    // (a particle source, seen with per-section velocities at a flow reversal)
+    return b.normal * zone_velocity(s, d.zone, xs, zs) < 0.0;
+  }
+  return false;
+}
 
 // x after a wrap: shifted by W back into the buffer.
 WCF_HD inline double obc_wrapped_x(const BufferZone& b, double x) {
@@ -162,18 +215,28 @@ WCF_HD inline float hydrostatic_density(const Eos& eos, float rho0, float g, flo
   return eos.density(head > 0.f ? rho0 * g * head : 0.f);
 }
 
-// Extrapolated density of buffer particle a of zone k, unclamped (MdbcResult.mode: 2 first
-// order, 1 Shepard, 0 no fluid neighbour -> hydrostatic from the imposed surface).
+// Extrapolated density of buffer particle a of zone k from the Liu-Liu sums at its ghost node
+// (buffer_ghost_x(x_a), z_a), unclamped (MdbcResult.mode: 2 first order, 1 Shepard, 0 no fluid
+// neighbour -> hydrostatic from the imposed surface). The CUDA backend's split gather computes
+// the sums over several threads and calls this.
+template <class Phys>
+WCF_HD inline MdbcResult buffer_density_from_sums(std::uint32_t a, int k, const ObcState& s,
+                                                  const ParticleView& P, const Phys& ph,
+                                                  const MdbcSums& sums) {
+  const double xa = P.x[a], za = P.z[a];
+  const double xg = buffer_ghost_x(s.zone[k], xa);
+  const float fallback = hydrostatic_density(ph.eos, ph.rho0, ph.gravity,
+                                             zone_surface(s, k, xa), static_cast<float>(za));
+  return mdbc_extrapolate(sums, static_cast<float>(xa - xg), 0.f, s.det_min, fallback);
+}
+
+// The same with the sums gathered here (one thread).
 template <class Phys>
 WCF_HD inline MdbcResult buffer_density_unclamped(std::uint32_t a, int k, const ObcState& s,
                                                   const ParticleView& P, const CellGridView& G,
                                                   const Phys& ph) {
-  const double xa = P.x[a], za = P.z[a];
-  const double xg = buffer_ghost_x(s.zone[k], xa);
-  const MdbcSums sums = buffer_ghost_sums(xg, za, P, G, ph);
-  const float fallback = hydrostatic_density(ph.eos, ph.rho0, ph.gravity,
-                                             zone_surface(s, k, xa), static_cast<float>(za));
-  return mdbc_extrapolate(sums, static_cast<float>(xa - xg), 0.f, s.det_min, fallback);
+  const MdbcSums sums = buffer_ghost_sums(buffer_ghost_x(s.zone[k], P.x[a]), P.z[a], P, G, ph);
+  return buffer_density_from_sums(a, k, s, P, ph, sums);
 }
 
 WCF_HD inline float clamp_density(float rho, float lo, float hi) {
@@ -185,16 +248,26 @@ struct BufferImposed {
   float vx, vz, rho;
 };
 
+// From the ghost-node sums of particle a (buffer_density_from_sums).
+template <class Phys>
+WCF_HD inline BufferImposed buffer_impose_from_sums(std::uint32_t a, const ObcState& s,
+                                                    const ParticleView& P, const Phys& ph,
+                                                    const MdbcSums& sums) {
+  const int k = zone_of_type(P.type[a]);
+  BufferImposed r;
+  r.vx = zone_velocity(s, k, P.x[a], P.z[a]);
+  r.vz = 0.f;
+  r.rho = clamp_density(buffer_density_from_sums(a, k, s, P, ph, sums).rho, s.rho_min, s.rho_max);
+  return r;
+}
+
 template <class Phys>
 WCF_HD inline BufferImposed buffer_impose(std::uint32_t a, const ObcState& s,
                                           const ParticleView& P, const CellGridView& G,
                                           const Phys& ph) {
   const int k = zone_of_type(P.type[a]);
-  BufferImposed r;
-  r.vx = zone_velocity(s, k, P.x[a], P.z[a]);
-  r.vz = 0.f;
-  r.rho = clamp_density(buffer_density_unclamped(a, k, s, P, G, ph).rho, s.rho_min, s.rho_max);
-  return r;
+  return buffer_impose_from_sums(
+      a, s, P, ph, buffer_ghost_sums(buffer_ghost_x(s.zone[k], P.x[a]), P.z[a], P, G, ph));
 }
 
 }  // namespace wcf

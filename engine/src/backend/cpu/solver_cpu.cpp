@@ -453,42 +453,61 @@ class SolverCpu final : public Solver {
     inactive_.resize(w);
     if (changes == 0 && pending_.size() == 0) return;
     const double m = cfg_.mass_fluid;
-    // Buffer sites taken before the changes: the buffer particles that stay (active and
-    // inactive). A particle crossing into the fluid is replaced at the back of its buffer only
-    // where that site is free (obc_site_free), so particles that entered the buffer from the
-    // fluid and cross back (oscillating flow under waves) do not breed new buffer particles.
+    // The lattice rule (physics/open_boundary.h, kObcRefillGap): a refill at the back, a fluid
+    // particle entering a buffer and a buffer particle recycled from the far side to the front
+    // each fill a buffer site, allowed only where no buffer particle of the zone is within
+    // kObcRefillGap dp. Taken at the start: every particle that stays a buffer particle through
+    // this pass (active and kept or deactivated, inactive, activated); then, in index order,
+    // each site filled here.
     occupied_.clear();
     for (Index a = 0; a < n; ++a)
-      if (is_buffer(ps_.type[a]) && act_[a].action == kObcKeep)
+      if (is_buffer(ps_.type[a]) &&
+          (act_[a].action == kObcKeep || act_[a].action == kObcDeactivate))
         occupied_.push_back({ps_.x[a], ps_.z[a], zone_of_type(ps_.type[a])});
     for (std::size_t r = 0; r < inactive_.size(); ++r)
       occupied_.push_back({inactive_.x[r], inactive_.z[r], zone_of_type(inactive_.type[r])});
+    for (std::size_t r = 0; r < pending_.size(); ++r)
+      occupied_.push_back({pending_.x[r], pending_.z[r], zone_of_type(pending_.type[r])});
     w = 0;
     for (Index a = 0; a < n; ++a) {
       const ObcDecision d = act_[a];
       const int k = d.zone;
+      double xs = 0, zs = 0;
+      const bool fills = obc_site_of(st, ps_.type[a], d, ps_.x[a], ps_.z[a], xs, zs);
       switch (d.action) {
         case kObcToFluid: {
           // the particle becomes fluid; a new buffer particle takes its place at the back
           ps_.type[a] = kFluid;
           counters_.mass_in[k] += m;
-          const double xn = ps_.x[a] - zones_[k].normal * zones_[k].width;
-          const double zn = ps_.z[a];
-          if (!site_free(k, xn, zn)) break;
-          ParticleSet& dst = zn < zone_surface(st, k, xn) ? pending_ : inactive_;
-          dst.push_back(new_id(), type_of_zone(k), xn, zn, zone_velocity(st, k, xn, zn), 0.f,
+          if (!site_free(k, xs, zs)) break;
+          ParticleSet& dst = zs < zone_surface(st, k, xs) ? pending_ : inactive_;
+          dst.push_back(new_id(), type_of_zone(k), xs, zs, zone_velocity(st, k, xs, zs), 0.f,
                         ps_.rho[a]);
-          occupied_.push_back({xn, zn, k});
+          occupied_.push_back({xs, zs, k});
           ++created_;
           break;
         }
         case kObcToBuffer:
+          counters_.mass_out[k] += m;
+          if (!site_free(k, xs, zs)) {  // entry onto a taken site: removed
+            ++removed_;
+            continue;
+          }
+          occupied_.push_back({xs, zs, k});
           ps_.type[a] = type_of_zone(k);
           ps_.vx[a] = zone_velocity(st, k, ps_.x[a], ps_.z[a]);
           ps_.vz[a] = 0.f;
-          counters_.mass_out[k] += m;
           break;
         case kObcRemove:
+          if (fills && site_free(k, xs, zs)) {  // buffer particle recycled to the front
+            occupied_.push_back({xs, zs, k});
+            ps_.x[a] = xs;
+            if (zs >= zone_surface(st, k, xs)) {
+              inactive_.append_from(ps_, a);
+              continue;
+            }
+            break;
+          }
           if (ps_.type[a] == kFluid) counters_.mass_out[k] += m;
           ++removed_;
           continue;
