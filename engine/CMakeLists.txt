@@ -112,7 +112,7 @@ set(WCF_TEST_SOURCES
   tests/test_probe.cpp)
 if(WCF_HAVE_CUDA)
   list(APPEND WCF_TEST_SOURCES tests/test_cuda.cpp tests/test_cuda_loop.cpp tests/test_cuda_obc.cpp
-    tests/test_cuda_restart.cpp)
+    tests/test_cuda_restart.cpp tests/test_cuda_probes.cpp)
 endif()
 # replay of the fuzzing corpus and regressions (engine/fuzz, docs/fuzzing.md)
 list(APPEND WCF_TEST_SOURCES tests/test_fuzz_regressions.cpp)

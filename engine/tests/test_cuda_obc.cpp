@@ -3,7 +3,12 @@
 // and the GPU from the same particles. Checks particle counts, created/removed, the exact mass
 // balance on each backend, the fields matched by id, the absorbing corrections; that the
 // look-ahead batches give the one-step result bit for bit; and, over a longer run, that a
-// surface gauge (kernel mass sum, postproc's method) agrees. Skipped without a CUDA device.
+// surface gauge (kernel mass sum, postproc's method) agrees; the compact index lists of the
+// mDBC and buffer kernels reach every boundary and buffer particle; the in-run probes
+// (sample_probes) equal the host's evaluation of the same state and the CPU's series, with the
+// look-ahead batches stopping at the probe times; the split ghost-node gathers of mDBC and the
+// buffers (CudaOptions::ghost = 16) against the one-thread path (CudaGhost.*). Skipped without a
+// CUDA device.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,7 +19,9 @@
 
 #include "backend/cpu/solver_cpu.h"
 #include "backend/cuda/solver_cuda.h"
+#include "neighbour/cell_list.h"
 #include "physics/kernel_wendland.h"
+#include "physics/probe.h"
 #include "test_util.h"
 
 using namespace wcf;
@@ -328,4 +335,418 @@ TEST(CudaObc, SurfaceGaugesMatchCpu) {
     EXPECT_GT(peak, 0.001);
     EXPECT_LT(rmse, 0.005);
   }
+}
+
+namespace {
+
+// The probes of the flume: wet eta gauges (one in the damping zone), velocity probes at mid
+// depth and near the bed, and two dry ones (NaN): eta in the outlet buffer 0.15 m > 2h beyond
+// the last fluid, velocity 0.3 m > 2h above the still surface.
+std::vector<ProbeSpec> flume_probes() {
+  auto eta = [](const char* n, double x) { return ProbeSpec{n, ProbeSpec::Kind::eta, x, 0.0}; };
+  auto vel = [](const char* n, double x, double z) {
+    return ProbeSpec{n, ProbeSpec::Kind::velocity, x, z};
+  };
+  return {eta("e025", 0.25), eta("e050", 0.5), eta("e100", 1.0), eta("e170", 1.7),
+          vel("v_mid", 0.5, 0.15), vel("v_bed", 1.0, 0.05), vel("v_up", 1.2, 0.2),
+          eta("e_dry", 2.15), vel("v_dry", 1.0, 0.6)};
+}
+
+// The CPU backend's sample_probes on a particle set (physics/probe.h; the same cell list).
+std::vector<double> host_probes(const RunConfig& c, const ParticleSet& ps,
+                                const std::vector<ProbeSpec>& probes) {
+  CellList cells;
+  cells.configure(c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax,
+                  2.0 * c.h * (1.0 + 1e-6));
+  cells.build(ps.x.data(), ps.z.data(), ps.size());
+  ProbeCloud pc;
+  pc.type = ps.type.data();
+  pc.x = ps.x.data();
+  pc.z = ps.z.data();
+  pc.vx = ps.vx.data();
+  pc.vz = ps.vz.data();
+  pc.rho = ps.rho.data();
+  pc.mass = c.mass_fluid;
+  pc.grid = cells.view();
+  const WendlandKernel2D k = WendlandKernel2D::make(c.h);
+  const ProbeMethod pm;
+  std::vector<double> out;
+  for (const ProbeSpec& p : probes) {
+    if (p.kind == ProbeSpec::Kind::eta) {
+      out.push_back(probe_surface(pc, k, p.x, c.dp, c.rho0, pm) - c.still_water_level);
+    } else {
+      const ProbeVelocity v = probe_velocity(pc, k, p.x, p.z, pm.det_min);
+      out.push_back(v.u);
+      out.push_back(v.w);
+    }
+  }
+  return out;
+}
+
+// Index of each probe's first value in sample_probes' output.
+std::vector<std::size_t> value_offsets(const std::vector<ProbeSpec>& probes) {
+  std::vector<std::size_t> o;
+  std::size_t n = 0;
+  for (const ProbeSpec& p : probes) {
+    o.push_back(n);
+    n += static_cast<std::size_t>(p.values());
+  }
+  return o;
+}
+
+struct ProbeRow {
+  std::uint64_t step;
+  double t;
+  std::vector<double> v;
+};
+
+// The driver's loop (app/simulation.cpp run_case): dt_limit = t_end - t, a sample at t = 0 and
+// after every step that reaches or crosses the next j * probe_dt (tolerance 1e-9 probe_dt).
+std::vector<ProbeRow> run_with_probes(Solver& s, const RunConfig& c,
+                                      const std::vector<ProbeSpec>& probes) {
+  std::vector<ProbeRow> rows;
+  const double tol = 1e-9 * c.probe_dt, t_stop = c.t_end * (1.0 - 1e-12);
+  std::uint64_t next = 0;
+  auto sample = [&]() {
+    const double t = s.time();
+    if (t < next * c.probe_dt - tol) return;
+    ProbeRow r{s.step_count(), t, {}};
+    s.sample_probes(probes, r.v);
+    rows.push_back(r);
+    next = static_cast<std::uint64_t>(std::floor((t + tol) / c.probe_dt)) + 1;
+  };
+  sample();
+  while (s.time() < t_stop) {
+    const StepReport rep = s.step(c.t_end - s.time());
+    if (rep.failed) {
+      ADD_FAILURE() << s.name() << ": " << rep.instability.describe();
+      break;
+    }
+    sample();
+  }
+  return rows;
+}
+
+}  // namespace
+
+// The compact index lists (boundary slots for mDBC, buffer slots for buffer_impose) cover every
+// particle they must: a state after 20 steps (slots sorted by cell, buffers refilled) gets
+// garbage densities (1300 kg/m^3) on every boundary and buffer particle and garbage velocities
+// (7 m/s) on the buffers, is restored into both backends, and one force evaluation (buffer
+// conditions imposed, then mDBC) must overwrite all of them as the CPU does: densities by id
+// within 0.01 kg/m^3 (float sums in another order, as Cuda.ForceEvaluationMatchesCpu's 1e-3 for
+// mDBC; the garbage is 300 kg/m^3 off), buffer velocities within 1e-5 m/s.
+TEST(CudaObc, CompactListsReachEveryBoundaryAndBufferParticle) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
+  auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
+  for (int i = 0; i < 20; ++i) ASSERT_FALSE(gpu->step(1.0).failed);
+  SolverState st;
+  gpu->save(st);
+  std::size_t n_bnd = 0, n_buf = 0;
+  for (std::size_t i = 0; i < st.active.size(); ++i) {
+    const std::uint8_t t = st.active.type[i];
+    if (t == kBoundary) ++n_bnd;
+    if (t == kInlet || t == kOutlet) {
+      ++n_buf;
+      st.active.vx[i] = 7.f;
+      st.active.vz[i] = 7.f;
+    }
+    if (t != kFluid) st.active.rho[i] = 1300.f;
+  }
+  ASSERT_GT(n_bnd, 100u);
+  ASSERT_GT(n_buf, 100u);
+  gpu->restore(st);
+  cpu->restore(st);
+  InteractionFields fg, fc;
+  gpu->evaluate_forces(fg);
+  cpu->evaluate_forces(fc);
+  const ParticleSet& pg = gpu->particles();
+  const ParticleSet& pc = cpu->particles();
+  ASSERT_EQ(pg.size(), pc.size());
+  ASSERT_EQ(fg.rho.size(), pg.size());
+  ASSERT_EQ(fc.rho.size(), pc.size());
+  std::map<std::uint32_t, std::size_t> at;
+  for (std::size_t i = 0; i < pc.size(); ++i) at[pc.id[i]] = i;
+  double d_rho = 0, d_v = 0;
+  std::size_t left = 0, checked = 0;
+  for (std::size_t i = 0; i < pg.size(); ++i) {
+    const std::uint8_t t = pg.type[i];
+    if (t == kFluid) continue;
+    const std::size_t j = at.at(pg.id[i]);
+    ASSERT_EQ(pc.type[j], t);
+    ++checked;
+    if (fg.rho[i] == 1300.f) ++left;
+    d_rho = std::max(d_rho, std::fabs(double(fg.rho[i]) - fc.rho[j]));
+    if (t != kBoundary) {
+      if (pg.vx[i] == 7.f) ++left;
+      d_v = std::max({d_v, double(std::fabs(pg.vx[i] - pc.vx[j])), double(std::fabs(pg.vz[i] - pc.vz[j]))});
+    }
+  }
+  std::printf("[cuda lists] %zu boundary + %zu buffer particles: max |gpu-cpu| rho %.3g kg/m^3, "
+              "buffer v %.3g m/s; %zu not reached\n", n_bnd, n_buf, d_rho, d_v, left);
+  EXPECT_EQ(checked, n_bnd + n_buf);
+  EXPECT_EQ(left, 0u);
+  EXPECT_LT(d_rho, 0.01);
+  EXPECT_LT(d_v, 1e-5);
+}
+
+// sample_probes on the device equals the host's evaluation of physics/probe.h on the state the
+// device hands back (particles(), the same slots, so the same cell list order): at t = 0 and
+// after 100 steps (one step per call). The only difference is float/double rounding (FMA
+// contraction on the device): eta within 1e-6 m (4e-5 dp), u, w within 1e-5 m/s; NaN exactly
+// where the host has NaN (the two dry probes). At t = 0 the CPU backend's own sample_probes
+// (the same particles) is compared with the same bounds.
+TEST(CudaProbes, SampleEqualsHostEvaluationOfTheSameState) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  const std::vector<ProbeSpec> probes = flume_probes();
+  const std::vector<std::size_t> off = value_offsets(probes);
+  auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
+  auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
+  ASSERT_TRUE(gpu->supports_probes());
+  auto expect_close = [&](const std::vector<double>& a, const std::vector<double>& b,
+                          const char* what) {
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (std::size_t p = 0; p < probes.size(); ++p)
+      for (int k = 0; k < probes[p].values(); ++k) {
+        const double x = a[off[p] + k], y = b[off[p] + k];
+        const double tol = probes[p].kind == ProbeSpec::Kind::eta ? 1e-6 : 1e-5;
+        EXPECT_EQ(std::isnan(x), std::isnan(y)) << what << " probe " << probes[p].name;
+        if (!std::isnan(x) && !std::isnan(y))
+          EXPECT_NEAR(x, y, tol) << what << " probe " << probes[p].name << " value " << k;
+      }
+  };
+  std::vector<double> g0, c0;
+  gpu->sample_probes(probes, g0);
+  cpu->sample_probes(probes, c0);
+  const std::vector<double> h0 = host_probes(f.cfg, gpu->particles(), probes);
+  expect_close(g0, h0, "t = 0, gpu vs host");
+  expect_close(g0, c0, "t = 0, gpu vs cpu");
+  for (int i = 0; i < 100; ++i) ASSERT_FALSE(gpu->step(1.0).failed);
+  std::vector<double> g1;
+  gpu->sample_probes(probes, g1);
+  const std::vector<double> h1 = host_probes(f.cfg, gpu->particles(), probes);
+  expect_close(g1, h1, "step 100, gpu vs host");
+  // the test's own premises: wet probes finite, dry ones NaN (host values)
+  for (std::size_t p = 0; p < probes.size(); ++p) {
+    const bool dry = probes[p].name.find("dry") != std::string::npos;
+    EXPECT_EQ(std::isnan(h1[off[p]]), dry) << probes[p].name;
+  }
+  std::printf("[cuda probes] step 100: eta(0.5) gpu %.7f host %.7f m; u(0.5, 0.15) gpu %.7f host "
+              "%.7f m/s\n", g1[off[1]], h1[off[1]], g1[off[4]], h1[off[4]]);
+}
+
+// The driver's loop on both backends, the GPU in look-ahead mode (batches of device steps that
+// must stop at every probe time j * probe_dt, here 0.02 s, besides the outputs every 0.1 s):
+// 0.3 s of the flume, 16 rows. The same number of rows at exactly the same step indices, times
+// within 1e-6 s; per probe RMSE(gpu - cpu) <= 0.5 % of max |cpu| (eta: of max |eta|; velocity:
+// u and w of max |(u, w)|), with a floor of 1e-5 m (m/s) for near-still series, as
+// CudaObc.SurfaceGaugesMatchCpu; NaN where the CPU has NaN. And sampling changes nothing: the
+// GPU's final state equals bit for bit that of a look-ahead run without probes.
+TEST(CudaProbes, LookaheadSeriesMatchesCpu) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  f.cfg.t_end = 0.3;
+  f.cfg.dt_out = 0.1;
+  f.cfg.probes_file = "probes.csv";
+  f.cfg.probe_dt = 0.02;
+  const std::vector<ProbeSpec> probes = flume_probes();
+  const std::vector<std::size_t> off = value_offsets(probes);
+  cuda::CudaOptions la;
+  la.lookahead = true;
+  auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, la, f.obc);
+  auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
+  const std::vector<ProbeRow> rg = run_with_probes(*gpu, f.cfg, probes);
+  const std::vector<ProbeRow> rc = run_with_probes(*cpu, f.cfg, probes);
+  ASSERT_EQ(rc.size(), 16u);
+  ASSERT_EQ(rg.size(), rc.size());
+  for (std::size_t i = 0; i < rc.size(); ++i) {
+    EXPECT_EQ(rg[i].step, rc[i].step) << "row " << i;
+    EXPECT_NEAR(rg[i].t, rc[i].t, 1e-6) << "row " << i;
+  }
+  for (std::size_t p = 0; p < probes.size(); ++p) {
+    const int nv = probes[p].values();
+    double peak = 0;
+    for (const ProbeRow& r : rc) {
+      double m2 = 0;
+      for (int k = 0; k < nv; ++k) m2 += r.v[off[p] + k] * r.v[off[p] + k];
+      if (std::isfinite(m2)) peak = std::max(peak, std::sqrt(m2));
+    }
+    const double tol = std::max(0.005 * peak, 1e-5);
+    for (int k = 0; k < nv; ++k) {
+      double se = 0;
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < rc.size(); ++i) {
+        const double a = rg[i].v[off[p] + k], b = rc[i].v[off[p] + k];
+        EXPECT_EQ(std::isnan(a), std::isnan(b)) << probes[p].name << " row " << i;
+        if (std::isnan(a) || std::isnan(b)) continue;
+        se += (a - b) * (a - b);
+        ++n;
+      }
+      const double rmse = n ? std::sqrt(se / n) : 0.0;
+      std::printf("[cuda probes] %-6s value %d: %zu samples, max |cpu| %.4g, RMSE(gpu-cpu) %.3g "
+                  "(tolerance %.3g)\n", probes[p].name.c_str(), k, n, peak, rmse, tol);
+      EXPECT_LE(rmse, tol) << probes[p].name << " value " << k;
+    }
+  }
+  // a look-ahead run without probes (no probe stops) ends in the same state, bit for bit
+  RunConfig plain = f.cfg;
+  plain.probes_file.clear();
+  plain.probe_dt = 0;
+  auto ref = cuda::make_cuda_solver(plain, f.ps, la, f.obc);
+  const double t_stop = plain.t_end * (1.0 - 1e-12);
+  while (ref->time() < t_stop) ASSERT_FALSE(ref->step(plain.t_end - ref->time()).failed);
+  EXPECT_EQ(ref->step_count(), gpu->step_count());
+  const ParticleSet& pa = gpu->particles();
+  const ParticleSet& pb = ref->particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  EXPECT_EQ(pa.id, pb.id);
+  EXPECT_EQ(pa.x, pb.x);
+  EXPECT_EQ(pa.z, pb.z);
+  EXPECT_EQ(pa.vx, pb.vx);
+  EXPECT_EQ(pa.rho, pb.rho);
+}
+
+namespace {
+
+// Boundary and buffer particles of a state by id: (type, rho, vx, vz).
+struct Listed {
+  std::uint8_t type;
+  float rho, vx, vz;
+};
+std::map<std::uint32_t, Listed> listed_by_id(const ParticleSet& ps, const std::vector<float>& rho) {
+  std::map<std::uint32_t, Listed> m;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.type[i] != kFluid) m[ps.id[i]] = Listed{ps.type[i], rho[i], ps.vx[i], ps.vz[i]};
+  return m;
+}
+
+cuda::CudaOptions ghost_layout(int threads) {
+  cuda::CudaOptions o;
+  o.ghost = threads;
+  return o;
+}
+
+}  // namespace
+
+// The split ghost-node gathers (CudaOptions::ghost = 16: the candidates' terms computed by 16
+// threads, added by one in the one-thread order) against the one-thread path (ghost = 1) on the
+// same state: the flume after 20 steps, garbage on every boundary and buffer particle (rho 1300
+// kg/m^3, buffer v 7 m/s) as CudaObc.CompactListsReachEveryBoundaryAndBufferParticle, restored
+// into both, one force evaluation (buffer conditions, then mDBC). Both must overwrite every
+// listed particle; densities by id within 1e-3 kg/m^3 (the same operations in the same order:
+// equal unless the compiler contracts a multiply-add differently in the two kernels, the
+// CPU/GPU bound of Cuda.ForceEvaluationMatchesCpu; the garbage is 300 kg/m^3 off), imposed
+// buffer velocities within 1e-6 m/s (the same function of the same position).
+TEST(CudaGhost, SplitEqualsOneThreadOnTheSameState) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  auto one = cuda::make_cuda_solver(f.cfg, f.ps, ghost_layout(1), f.obc);
+  auto split = cuda::make_cuda_solver(f.cfg, f.ps, ghost_layout(16), f.obc);
+  for (int i = 0; i < 20; ++i) ASSERT_FALSE(one->step(1.0).failed);
+  SolverState st;
+  one->save(st);
+  std::size_t n_bnd = 0, n_buf = 0;
+  for (std::size_t i = 0; i < st.active.size(); ++i) {
+    const std::uint8_t t = st.active.type[i];
+    if (t == kBoundary) ++n_bnd;
+    if (t == kInlet || t == kOutlet) {
+      ++n_buf;
+      st.active.vx[i] = 7.f;
+      st.active.vz[i] = 7.f;
+    }
+    if (t != kFluid) st.active.rho[i] = 1300.f;
+  }
+  ASSERT_GT(n_bnd, 100u);
+  ASSERT_GT(n_buf, 100u);
+  one->restore(st);
+  split->restore(st);
+  InteractionFields f1, f9;
+  one->evaluate_forces(f1);
+  split->evaluate_forces(f9);
+  const auto m1 = listed_by_id(one->particles(), f1.rho);
+  const auto m9 = listed_by_id(split->particles(), f9.rho);
+  ASSERT_EQ(m1.size(), n_bnd + n_buf);
+  ASSERT_EQ(m9.size(), n_bnd + n_buf);
+  double d_rho = 0, d_v = 0;
+  std::size_t left = 0, equal = 0;
+  for (const auto& [id, a] : m1) {
+    const auto it = m9.find(id);
+    ASSERT_NE(it, m9.end()) << "id " << id;
+    const Listed& b = it->second;
+    ASSERT_EQ(a.type, b.type) << "id " << id;
+    if (a.rho == 1300.f) ++left;
+    if (b.rho == 1300.f) ++left;
+    d_rho = std::max(d_rho, std::fabs(double(a.rho) - b.rho));
+    equal += a.rho == b.rho;
+    if (a.type != kBoundary) {
+      if (a.vx == 7.f || b.vx == 7.f || a.vz == 7.f || b.vz == 7.f) ++left;
+      d_v = std::max({d_v, double(std::fabs(a.vx - b.vx)), double(std::fabs(a.vz - b.vz))});
+    }
+  }
+  std::printf("[cuda ghost] %zu boundary + %zu buffer particles, split (16) vs one thread: max "
+              "|d rho| %.3g kg/m^3 (%zu densities equal), buffer |d v| %.3g m/s; %zu not written\n",
+              n_bnd, n_buf, d_rho, equal, d_v, left);
+  EXPECT_EQ(left, 0u);
+  EXPECT_LE(d_rho, 1e-3);
+  EXPECT_LT(d_v, 1e-6);
+}
+
+// A run with each layout: 60 steps of the flume (open boundaries with refilling, mDBC bed).
+// The split layout is deterministic: a second split run equals the first bit for bit. Against
+// the one-thread run (equal sums, or multiply-adds contracted differently, grown over the
+// steps): the same
+// particles (ids and types; at most 2 differ, a crossing decided a step apart) and boundary and
+// buffer densities by id within 1e-3 relative; every boundary and buffer density in
+// [rho_min, rho_max] (written by the kernels: mDBC gives >= rho0, the buffers are clamped).
+TEST(CudaGhost, SplitRunMatchesOneThreadRun) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  auto one = cuda::make_cuda_solver(f.cfg, f.ps, ghost_layout(1), f.obc);
+  auto split = cuda::make_cuda_solver(f.cfg, f.ps, ghost_layout(16), f.obc);
+  auto again = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);  // default: 16
+  const int steps = 60;
+  for (int i = 0; i < steps; ++i) {
+    ASSERT_FALSE(one->step(1.0).failed);
+    ASSERT_FALSE(split->step(1.0).failed);
+    ASSERT_FALSE(again->step(1.0).failed);
+  }
+  const ParticleSet& p1 = one->particles();
+  const ParticleSet& p9 = split->particles();
+  const ParticleSet& pa = again->particles();
+  ASSERT_EQ(p9.size(), pa.size());
+  EXPECT_EQ(p9.id, pa.id);
+  EXPECT_EQ(p9.x, pa.x);
+  EXPECT_EQ(p9.z, pa.z);
+  EXPECT_EQ(p9.vx, pa.vx);
+  EXPECT_EQ(p9.rho, pa.rho);
+  const auto m1 = listed_by_id(p1, p1.rho);
+  const auto m9 = listed_by_id(p9, p9.rho);
+  std::size_t n_bnd = 0, n_buf = 0, missing = 0, out_of_range = 0;
+  double rel = 0;
+  for (const auto& [id, a] : m1) {
+    const auto it = m9.find(id);
+    if (it == m9.end() || it->second.type != a.type) {
+      ++missing;
+      continue;
+    }
+    (a.type == kBoundary ? n_bnd : n_buf) += 1;
+    const float b = it->second.rho;
+    for (float r : {a.rho, b})
+      if (!(r >= f.cfg.rho_min && r <= f.cfg.rho_max)) ++out_of_range;
+    rel = std::max(rel, std::fabs(double(a.rho) - b) / a.rho);
+  }
+  std::printf("[cuda ghost] %d steps: %zu boundary + %zu buffer particles in both runs (%zu not), "
+              "max relative |d rho| split vs one thread %.3g\n",
+              steps, n_bnd, n_buf, missing, rel);
+  EXPECT_GT(n_bnd, 100u);
+  EXPECT_GT(n_buf, 100u);
+  EXPECT_LE(missing + (m9.size() > m1.size() ? m9.size() - m1.size() : 0), 2u);
+  EXPECT_EQ(out_of_range, 0u);
+  EXPECT_LT(rel, 1e-3);
+  const Diff d = compare(p1, p9);  // all particles: the same ones, at most 2 apart
+  EXPECT_GE(d.common + 2, p1.size());
+  EXPECT_LE(d.type_changed, 2u);
 }

@@ -106,25 +106,44 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
   return r;
 }
 
+// The arguments of MdbcSums::add for one neighbour of a ghost node.
+struct GhostTerm {
+  float vol, rho, dx, dz, w, gwx, gwz;
+};
+
+// Term of candidate b at the ghost node (xg, zg); false when accept(type_b) fails or b lies
+// beyond the support. The per-neighbour arithmetic of ghost_node_sums (the CUDA backend's
+// split gather computes the terms in parallel and adds them in the same order).
+template <class Phys, class Accept>
+WCF_HD inline bool ghost_node_term(double xg, double zg, std::uint32_t b, const ParticleView& P,
+                                   const Phys& ph, Accept accept, GhostTerm& t) {
+  const std::uint8_t tb = P.type[b];
+  if (!accept(tb)) return false;
+  const float dx = static_cast<float>(xg - P.x[b]);  // x_g - x_b
+  const float dz = static_cast<float>(zg - P.z[b]);
+  const float r2 = dx * dx + dz * dz;
+  if (r2 >= ph.kernel.support2) return false;
+  const float r = sqrtf(r2);
+  const float w = ph.kernel.w(r);
+  const float f = ph.kernel.grad_factor(r);
+  const float rhob = P.rho[b];
+  t = GhostTerm{ph.mass[tb] / rhob, rhob, -dx, -dz, w, f * dx, f * dz};
+  return true;
+}
+
+WCF_HD inline void add_term(MdbcSums& s, const GhostTerm& t) {
+  s.add(t.vol, t.rho, t.dx, t.dz, t.w, t.gwx, t.gwz);
+}
+
 // Liu-Liu sums (mdbc.h) at a ghost node (xg, zg) over the neighbours b with accept(type_b):
 // the one gather behind both the mDBC boundary density and the open-boundary buffer density.
 template <class Phys, class Accept>
 WCF_HD inline MdbcSums ghost_node_sums(double xg, double zg, const ParticleView& P,
                                        const CellGridView& G, const Phys& ph, Accept accept) {
-  const float support2 = ph.kernel.support2;
   MdbcSums s;
   G.for_each_candidate(xg, zg, [&](std::uint32_t b) {
-    const std::uint8_t tb = P.type[b];
-    if (!accept(tb)) return;
-    const float dx = static_cast<float>(xg - P.x[b]);  // x_g - x_b
-    const float dz = static_cast<float>(zg - P.z[b]);
-    const float r2 = dx * dx + dz * dz;
-    if (r2 >= support2) return;
-    const float r = sqrtf(r2);
-    const float w = ph.kernel.w(r);
-    const float f = ph.kernel.grad_factor(r);
-    const float rhob = P.rho[b];
-    s.add(ph.mass[tb] / rhob, rhob, -dx, -dz, w, f * dx, f * dz);
+    GhostTerm t;
+    if (ghost_node_term(xg, zg, b, P, ph, accept, t)) add_term(s, t);
   });
   return s;
 }
@@ -137,13 +156,20 @@ WCF_HD inline MdbcSums mdbc_ghost_sums(std::uint32_t a, const ParticleView& P,
                          [](std::uint8_t t) { return is_fluid_like(t); });
 }
 
+// mDBC density of boundary particle a from the sums s at its ghost node (clamped to >= rho0):
+// the step after the gather (shared with the CUDA backend's split gather).
+template <class Phys>
+WCF_HD inline float mdbc_density_from_sums(std::uint32_t a, const MdbcSums& s,
+                                           const ParticleView& P, const Phys& ph) {
+  const MdbcResult r = mdbc_extrapolate(s, -P.gx[a], -P.gz[a], ph.mdbc_det_min, ph.rho0);
+  return mdbc_clamp(r.rho, ph.rho0);
+}
+
 // mDBC density of boundary particle a (clamped to >= rho0).
 template <class Phys>
 WCF_HD inline float mdbc_boundary_density(std::uint32_t a, const ParticleView& P,
                                           const CellGridView& G, const Phys& ph) {
-  const MdbcSums s = mdbc_ghost_sums(a, P, G, ph);
-  const MdbcResult r = mdbc_extrapolate(s, -P.gx[a], -P.gz[a], ph.mdbc_det_min, ph.rho0);
-  return mdbc_clamp(r.rho, ph.rho0);
+  return mdbc_density_from_sums(a, mdbc_ghost_sums(a, P, G, ph), P, ph);
 }
 
 }  // namespace wcf

@@ -130,16 +130,18 @@ WCF_HD inline ProbeVelocity probe_velocity(const ProbeCloud& c, const WendlandKe
   return v;
 }
 
-// Lowest and highest fluid particle with |x_b - x| < 2h (the scanned column); false if none.
-WCF_HD inline bool probe_column_extent(const ProbeCloud& c, double x, double two_h, double& zlo,
-                                       double& zhi) {
+// Lowest and highest fluid particle with |x_b - x| < 2h (the scanned column) among the grid
+// rows [row0, row1); false if none. The extremes of row ranges combine exactly (min/max), which
+// the CUDA probe kernel uses to split a column over the threads of a block.
+WCF_HD inline bool probe_column_extent_rows(const ProbeCloud& c, double x, double two_h, int row0,
+                                            int row1, double& zlo, double& zhi) {
   const CellGridView& g = c.grid;
   int cx, cz;
   g.cell_of(x, g.zmin, cx, cz);
   const int x0 = cx > 0 ? cx - 1 : 0;
   const int x1 = cx < g.ncx - 1 ? cx + 1 : g.ncx - 1;
   bool any = false;
-  for (int row = 0; row < g.ncz; ++row) {
+  for (int row = row0 < 0 ? 0 : row0; row < row1 && row < g.ncz; ++row) {
     const std::uint32_t begin = g.cell_start[row * g.ncx + x0];
     const std::uint32_t end = g.cell_start[row * g.ncx + x1 + 1];
     for (std::uint32_t s = begin; s < end; ++s) {
@@ -151,6 +153,18 @@ WCF_HD inline bool probe_column_extent(const ProbeCloud& c, double x, double two
     }
   }
   return any;
+}
+
+// The whole column (every grid row).
+WCF_HD inline bool probe_column_extent(const ProbeCloud& c, double x, double two_h, double& zlo,
+                                       double& zhi) {
+  return probe_column_extent_rows(c, x, two_h, 0, c.grid.ncz, zlo, zhi);
+}
+
+// Number of scan heights z_k = zlo + k dz for the column extent [zlo, zhi] (zhi the highest
+// fluid particle; the scan goes up to 2h above it), dz = dz_over_dp * dp.
+WCF_HD inline int probe_scan_count(double zlo, double zhi, double two_h, double dz) {
+  return static_cast<int>(ceil((zhi + two_h - zlo) / dz)) + 1;
 }
 
 // Height of the first down-crossing of `threshold` after the first wet height (linear
@@ -182,8 +196,7 @@ WCF_HD inline double probe_surface(const ProbeCloud& c, const WendlandKernel2D& 
   double zlo = 0, zhi = 0;
   if (!probe_column_extent(c, x, two_h, zlo, zhi)) return NAN;
   const double dz = pm.dz_over_dp * dp;
-  zhi += two_h;
-  const int nz = static_cast<int>(ceil((zhi - zlo) / dz)) + 1;
+  const int nz = probe_scan_count(zlo, zhi, two_h, dz);
   return probe_first_downcrossing(zlo, dz, nz, pm.fraction * rho0,
                                   [&](double zk) { return probe_mass_sum(c, k, x, zk); });
 }

@@ -2,6 +2,8 @@
 //   wcf-bench-gpu --case DIR [--steps N] [--warmup N] [--profile N]
 //   wcf-bench-gpu --tank LENGTH DEPTH DP [--c0 C0] [--steps N] [--warmup N] [--profile N]
 //   --gather 1|3: threads per particle in the gather (default: by size, CudaOptions::gather)
+//   --ghost 1|16: threads per listed particle in the mDBC / buffer ghost-node gathers (default
+//   16, CudaOptions::ghost); the phases are printed for this layout and then for the other one
 // --case reads a case directory written by gencase (run.conf + particles.bin, and the inlet
 // series / current profile of an open-boundary case, e.g. the paper's test 3); --tank builds
 // a still-water tank in process (mDBC, Morris, Fourtakas, h = 1.5 sqrt(2) dp, 5 boundary
@@ -91,7 +93,7 @@ void make_tank(double L, double d, double dp, double c0, RunConfig& c, ParticleS
 [[noreturn]] void usage(const char* msg) {
   std::fprintf(stderr,
                "wcf-bench-gpu: %s\nusage: wcf-bench-gpu --case DIR | --tank LENGTH DEPTH DP "
-               "[--c0 C0]  [--steps N] [--warmup N] [--profile N] [--gather 0|1|3]\n",
+               "[--c0 C0]  [--steps N] [--warmup N] [--profile N] [--gather 0|1|3] [--ghost 1|16]\n",
                msg);
   std::exit(2);
 }
@@ -109,7 +111,7 @@ int main(int argc, char** argv) {
   std::string case_dir;
   double L = 0, d = 0, dp = 0, c0 = 0;
   long long steps = 200, warmup = 20;
-  int profile = 10, gather = 0;
+  int profile = 10, gather = 0, ghost = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto need = [&](int k) {
@@ -135,6 +137,9 @@ int main(int argc, char** argv) {
     } else if (a == "--gather") {
       need(1);
       gather = static_cast<int>(number(argv[++i]));
+    } else if (a == "--ghost") {
+      need(1);
+      ghost = static_cast<int>(number(argv[++i]));
     } else if (a == "--profile") {
       need(1);
       profile = static_cast<int>(number(argv[++i]));
@@ -162,7 +167,7 @@ int main(int argc, char** argv) {
     }
     const auto cnt = ps.count_by_type();
     const cuda::BenchResult r =
-        cuda::benchmark(cfg, std::move(ps), warmup, steps, profile, gather, obc);
+        cuda::benchmark(cfg, std::move(ps), warmup, steps, profile, gather, obc, ghost);
     std::printf("device: %s\n%s: %zu particles (fluid %zu, boundary %zu, inlet %zu, outlet %zu), "
                 "h = %g m, c0 = %g m/s\n",
                 r.device.c_str(), label.c_str(), r.particles, cnt[0], cnt[1], cnt[2], cnt[3],
@@ -183,19 +188,32 @@ int main(int argc, char** argv) {
                 r.force_us, r.pairs_per_force, r.interactions_per_s_force, r.gather == 3 ? 1 : 3,
                 r.force_us_other);
     std::printf("device memory: %.1f bytes/particle\n", r.bytes_per_particle);
-    std::printf("phases (un-graphed step, device events, mean of %d):", profile);
-    double sum = 0;
-    for (const auto& p : r.phases) {
-      std::printf("  %s %.2f us", p.name.c_str(), p.us_per_step);
-      sum += p.us_per_step;
-    }
-    std::printf("  | sum %.2f us\n", sum);
+    // per-phase times of one layout of the ghost-node gathers; the sum of all phases and of
+    // the ghost-node ones (mdbc 1/2, impose 1/2)
+    auto print_phases = [&](const std::vector<cuda::PhaseTime>& phases, int g, double& ghost_us) {
+      std::printf("phases (un-graphed step, device events, mean of %d; ghost gathers %d thread%s "
+                  "per particle):", profile, g, g == 1 ? "" : "s");
+      double total = 0;
+      ghost_us = 0;
+      for (const auto& p : phases) {
+        std::printf("  %s %.2f us", p.name.c_str(), p.us_per_step);
+        total += p.us_per_step;
+        if (p.name.rfind("mdbc", 0) == 0 || p.name.rfind("impose", 0) == 0) ghost_us += p.us_per_step;
+      }
+      std::printf("  | sum %.2f us, mdbc + impose %.2f us\n", total, ghost_us);
+      return total;
+    };
+    double ghost_us = 0, ghost_us_other = 0;
+    const double sum = print_phases(r.phases, r.ghost, ghost_us);
+    print_phases(r.phases_other, r.ghost_other, ghost_us_other);
     std::printf("RESULT device=\"%s\" n=%zu steps=%lld wall_s=%.6g steps_per_s=%.6g "
                 "us_per_step=%.6g ips_step=%.6g force_us=%.6g ips_force=%.6g bytes_per_particle=%.1f"
-                " phase_sum_us=%.6g gather=%d force_us_other=%.6g\n",
+                " phase_sum_us=%.6g gather=%d force_us_other=%.6g ghost=%d ghost_us=%.6g"
+                " ghost_us_other=%.6g\n",
                 r.device.c_str(), r.particles, r.steps, r.wall_s, r.steps_per_s,
                 1e6 / r.steps_per_s, r.interactions_per_s_step, r.force_us,
-                r.interactions_per_s_force, r.bytes_per_particle, sum, r.gather, r.force_us_other);
+                r.interactions_per_s_force, r.bytes_per_particle, sum, r.gather, r.force_us_other,
+                r.ghost, ghost_us, ghost_us_other);
   } catch (const InputError& e) {
     std::fprintf(stderr, "wcf-bench-gpu: error: %s\n", e.what());
     return 2;

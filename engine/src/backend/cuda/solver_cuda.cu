@@ -5,13 +5,16 @@
 // One step (docs/engine.md "Step structure"), all on the device, captured once in a CUDA graph:
 //   keys <- cell(x, z); CUB stable radix sort (cell, index) -> order
 //   permute the state by order into the "saved" arrays (state at t^n, sorted) + cell starts
-//   [mDBC boundary densities]; gather (forces at t^n; max |f|^2, max |mu|, max c, pairs)
+//   compact index lists of the boundary and buffer slots (valid until the next sort)
+//   [mDBC boundary densities, over the boundary list]; gather (forces at t^n; max |f|^2,
+//   max |mu|, max c, pairs)
 //   dt kernel: CFL step (physics/timestep.h), dt collapse, dt = min(dt_cfl, t_end - t)
 //   predictor -> current arrays; keys of the half-step positions
 //   sort again -> order2, cell starts (the cell list is rebuilt, the arrays are not moved)
 //   [mDBC]; gather (forces at t^{n+1/2}); corrector + guards (lowest failing index)
-//   finish kernel: t += dt, step++, one StepRecord; stop flag at an output time, t_end,
-//   max_steps, an instability or a full record buffer.
+//   finish kernel: t += dt, step++, one StepRecord; stop flag at an output time, a probe
+//   time (in-run probes: the driver samples between steps), t_end, max_steps, an instability
+//   or a full record buffer.
 // Every kernel returns at once when the stop flag is set, so the host can enqueue a batch of
 // graph launches up to the next output time and read the records back once (look-ahead).
 // Positions are double on the device as on the host (pair offsets subtracted in double and
@@ -54,6 +57,7 @@
 #include "physics/open_boundary.h"
 #include "physics/open_boundary_setup.h"
 #include "physics/physics_params.h"
+#include "physics/probe.h"
 #include "physics/symplectic.h"
 #include "physics/timestep.h"
 
@@ -135,6 +139,11 @@ struct Control {
   // Absorbing open boundaries (CPU: OpenBoundaryCounters; update_absorption).
   double eta_raw[2], eta_filtered[2], du[2];
   double absorb_dt;   // the step just taken (0 before the first)
+  // In-run probes (look-ahead): probe j is due at j dt_probe (tolerance 1e-9 dt_probe), the
+  // driver's rule; a batch stops at the step that reaches it so that the driver can sample.
+  // dt_probe = 0: no probes.
+  double dt_probe, tol_probe;
+  unsigned long long next_p;
 };
 
 // Faults of the life cycle (the run cannot go on; the host throws).
@@ -145,10 +154,19 @@ constexpr int kFaultIds = kFaultObc + 2;         // 32-bit ids exhausted
 constexpr unsigned int kMaxCandidates = 1u << 14;
 
 // A buffer particle that crossed into the fluid (kObcToFluid) and its refill site.
+// A life-cycle operation that fills a buffer site (physics/open_boundary.h, the lattice rule:
+// obc_site_of), decided in slot order by pass 3.
+enum CandidateKind : int {
+  kCandRefill = 0,   // kObcToFluid: a new buffer particle at the back, x - n W
+  kCandEntry = 1,    // kObcToBuffer: the fluid particle becomes buffer where it is, else removed
+  kCandRecycle = 2,  // kObcRemove of a buffer particle: moved to x + n W, else removed
+};
+
 struct RefillCandidate {
   std::uint32_t slot;
   int zone;
-  double xn, zn;  // x - n W, z
+  double xn, zn;  // the site
+  int kind;       // CandidateKind
 };
 
 struct StepRecord {
@@ -277,18 +295,200 @@ __global__ void eos_kernel(std::uint32_t n, const float* rho, float* p, float* c
   c[a] = ph.eos.sound_speed(rho[a]);
 }
 
-// mDBC: boundary densities from the ghost nodes (reads fluid-like densities only, so writing
-// the boundary entries in place is race-free), and their EOS.
-template <class Phys>
-__global__ void mdbc_kernel(std::uint32_t n, ParticleView P, CellGridView G, float* rho, float* p,
-                            float* c, Phys ph, const Control* ctl) {
-  if (ctl->stop) return;
+// Compact index lists of the active slots [0, n_act) after a sort (docs/performance.md
+// "Compact index lists"): bnd the boundary slots (mDBC), buf the buffer slots of types 2, 3
+// (buffer_impose); their lengths in count[0], count[1], which must be zero at the launch (a
+// memset before it). One atomic per warp and list (ballot + popc); the entries of a warp are in
+// slot order, the warps' order is not fixed. That changes no result: mdbc_kernel and
+// impose_kernel compute each listed particle from the state alone (they write only the listed
+// particles' entries and read only other types' densities), whichever thread runs it.
+// Launched with a multiple of 32 threads per block over all n slots.
+__global__ void lists_kernel(std::uint32_t n, const std::uint8_t* type, std::uint32_t* bnd,
+                             std::uint32_t* buf, unsigned int* count, const Control* ctl) {
+  if (ctl->stop) return;  // (the same for every thread: whole warps leave)
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
-  if (a >= n || a >= ctl->n_act || P.type[a] != kBoundary) return;
-  const float r = mdbc_boundary_density(a, P, G, ph);
-  rho[a] = r;
-  p[a] = ph.eos.pressure(r);
-  c[a] = ph.eos.sound_speed(r);
+  const bool live = a < n && a < ctl->n_act;
+  const std::uint8_t t = live ? type[a] : static_cast<std::uint8_t>(kFluid);
+  const bool is_b = live && t == kBoundary;
+  const bool is_o = live && (t == kInlet || t == kOutlet);
+  const unsigned int mb = __ballot_sync(0xffffffffu, is_b);
+  const unsigned int mo = __ballot_sync(0xffffffffu, is_o);
+  const unsigned int lane = threadIdx.x & 31u;
+  unsigned int base_b = 0, base_o = 0;
+  if (lane == 0) {
+    if (mb) base_b = atomicAdd(&count[0], static_cast<unsigned int>(__popc(mb)));
+    if (mo) base_o = atomicAdd(&count[1], static_cast<unsigned int>(__popc(mo)));
+  }
+  base_b = __shfl_sync(0xffffffffu, base_b, 0);
+  base_o = __shfl_sync(0xffffffffu, base_o, 0);
+  const unsigned int below = (1u << lane) - 1u;  // the lanes before this one
+  if (is_b) bnd[base_b + static_cast<unsigned int>(__popc(mb & below))] = a;
+  if (is_o) buf[base_o + static_cast<unsigned int>(__popc(mo & below))] = a;
+}
+
+// mDBC: boundary densities from the ghost nodes (reads fluid-like densities only, so writing
+// the boundary entries in place is race-free), and their EOS. Over the compact list of the
+// boundary slots (lists_kernel): a grid-stride loop up to its device-side length *count, so
+// any grid size covers it.
+template <class Phys>
+__global__ void mdbc_kernel(const std::uint32_t* list, const unsigned int* count, ParticleView P,
+                            CellGridView G, float* rho, float* p, float* c, Phys ph,
+                            const Control* ctl) {
+  if (ctl->stop) return;
+  const unsigned int m = *count;
+  for (unsigned int i = blockIdx.x * blockDim.x + threadIdx.x; i < m; i += gridDim.x * blockDim.x) {
+    const std::uint32_t a = list[i];
+    if (P.type[a] != kBoundary) continue;  // (never: the list holds boundary slots only)
+    const float r = mdbc_boundary_density(a, P, G, ph);
+    rho[a] = r;
+    p[a] = ph.eos.pressure(r);
+    c[a] = ph.eos.sound_speed(r);
+  }
+}
+
+// Ghost-node gathers split over threads (CudaOptions::ghost; the benchmark profiles both
+// layouts). The one-thread mdbc_kernel / impose_kernel walk the ~160 candidates of the 3x3
+// cells around a ghost node in one thread each, with only a few thousand threads in flight:
+// latency-bound (a chain of dependent loads per candidate). The split kernels give each listed
+// particle kGhostHelpers threads: helper j computes the terms (ghost_node_term, the
+// per-neighbour arithmetic of ghost_node_sums, physics/interaction.h) of the candidates at
+// positions j, j + kGhostHelpers, ... of the particle's candidate sequence (the order of
+// for_each_candidate: rows z0..z1, each row's slots in order) into shared memory, and helper 0
+// then adds them with MdbcSums::add in that sequence order, as ghost_node_sums does. The sums
+// are therefore those of the one-thread path (the same operations in the same order: the CPU
+// parity tests keep their bounds; summing partial sums per cell instead was emulated on the
+// host at 1.5e-3 kg/m^3 from the CPU's boundary densities, above Cuda.ForceEvaluationMatchesCpu's
+// 1e-3), and deterministic. Candidates beyond kGhostCap positions are computed by helper 0
+// itself, in sequence (correct for any count, only slower).
+constexpr int kGhostHelpers = 16;
+constexpr int kGhostPB = 8;     // listed particles per block of the split kernels (128 threads)
+constexpr int kGhostCap = 192;  // candidate terms per particle held in shared memory
+
+// The candidate sequence of for_each_candidate (neighbour/cell_list.h) around (x, z): up to
+// three row ranges [begin[r], end[r]) of sorted slots (empty where the row is off the grid);
+// the same clamping as for_each_candidate.
+struct CandidateRows {
+  std::uint32_t begin[3], len[3];
+  std::uint32_t total;
+  // slot index of position pos < total
+  __device__ std::uint32_t at(std::uint32_t pos) const {
+    if (pos < len[0]) return begin[0] + pos;
+    pos -= len[0];
+    if (pos < len[1]) return begin[1] + pos;
+    return begin[2] + (pos - len[1]);
+  }
+};
+
+__device__ inline CandidateRows candidate_rows(const CellGridView& G, double x, double z) {
+  int cx, cz;
+  G.cell_of(x, z, cx, cz);
+  const int x0 = cx > 0 ? cx - 1 : 0;
+  const int x1 = cx < G.ncx - 1 ? cx + 1 : G.ncx - 1;
+  const int z0 = cz > 0 ? cz - 1 : 0;
+  const int z1 = cz < G.ncz - 1 ? cz + 1 : G.ncz - 1;
+  CandidateRows c;
+  c.total = 0;
+  for (int r = 0; r < 3; ++r) {
+    const int row = z0 + r;
+    c.begin[r] = 0;
+    c.len[r] = 0;
+    if (row <= z1) {
+      c.begin[r] = G.cell_start[row * G.ncx + x0];
+      c.len[r] = G.cell_start[row * G.ncx + x1 + 1] - c.begin[r];
+    }
+    c.total += c.len[r];
+  }
+  return c;
+}
+
+// Terms of the kPB particles of a block (plain arrays: no initialisers in shared memory).
+template <int kPB>
+struct GhostTerms {
+  float v[7][kGhostCap][kPB];  // vol, rho, dx, dz, w, gwx, gwz
+  std::uint8_t ok[kGhostCap][kPB];
+};
+
+// The split gather of one listed particle (slot l of the block; helper j): every thread of the
+// block calls it (it holds a barrier); on = the particle exists. Returns the sums in helper 0
+// (empty sums elsewhere). accept: the type filter of mdbc_ghost_sums / buffer_ghost_sums.
+template <int kPB, class Phys, class Accept>
+__device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double xg, double zg,
+                                            const ParticleView& P, const CellGridView& G,
+                                            const Phys& ph, Accept accept, int j, int l) {
+  CandidateRows c;
+  c.total = 0;
+  if (on) c = candidate_rows(G, xg, zg);
+  const std::uint32_t held = c.total < kGhostCap ? c.total : kGhostCap;
+  for (std::uint32_t pos = j; pos < held; pos += kGhostHelpers) {
+    GhostTerm t;
+    const bool ok = ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t);
+    sh.ok[pos][l] = ok ? 1 : 0;
+    if (ok) {
+      sh.v[0][pos][l] = t.vol;
+      sh.v[1][pos][l] = t.rho;
+      sh.v[2][pos][l] = t.dx;
+      sh.v[3][pos][l] = t.dz;
+      sh.v[4][pos][l] = t.w;
+      sh.v[5][pos][l] = t.gwx;
+      sh.v[6][pos][l] = t.gwz;
+    }
+  }
+  __syncthreads();
+  MdbcSums s;
+  if (j != 0 || !on) return s;
+  for (std::uint32_t pos = 0; pos < c.total; ++pos) {  // ghost_node_sums' order
+    GhostTerm t;
+    bool ok;
+    if (pos < held) {
+      ok = sh.ok[pos][l] != 0;
+      if (ok)
+        t = GhostTerm{sh.v[0][pos][l], sh.v[1][pos][l], sh.v[2][pos][l], sh.v[3][pos][l],
+                      sh.v[4][pos][l], sh.v[5][pos][l], sh.v[6][pos][l]};
+    } else {
+      ok = ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t);
+    }
+    if (ok) add_term(s, t);
+  }
+  return s;
+}
+
+// The type filters of mdbc_ghost_sums (physics/interaction.h) and buffer_ghost_sums
+// (physics/open_boundary.h).
+struct AcceptFluidLike {
+  __device__ bool operator()(std::uint8_t t) const { return is_fluid_like(t); }
+};
+struct AcceptFluid {
+  __device__ bool operator()(std::uint8_t t) const { return t == kFluid; }
+};
+
+// mdbc_kernel with the split gather (above): blocks of kGhostHelpers kPB threads over chunks
+// of kPB list entries, a grid-stride loop up to *count (the same bound for the whole block, as
+// the barriers need). Helper 0 writes rho, p, c as mdbc_kernel (mdbc_density_from_sums, the
+// tail of mdbc_boundary_density) at the ghost node of mdbc_ghost_sums.
+template <class Phys, int kPB>
+__global__ void __launch_bounds__(kGhostHelpers * kPB) mdbc_split_kernel(const std::uint32_t* list,
+                                                                         const unsigned int* count,
+                                                                         ParticleView P, CellGridView G,
+                                                                         float* rho, float* p, float* c,
+                                                                         Phys ph, const Control* ctl) {
+  if (ctl->stop) return;
+  __shared__ GhostTerms<kPB> sh;
+  const unsigned int m = *count;
+  const int j = threadIdx.x / kPB, l = threadIdx.x % kPB;
+  for (unsigned int base = blockIdx.x * kPB; base < m; base += gridDim.x * kPB) {
+    const unsigned int i = base + l;
+    const std::uint32_t a = i < m ? list[i] : kNoParticle;
+    const bool on = a != kNoParticle && P.type[a] == kBoundary;  // (always, for i < m)
+    const double xg = on ? P.x[a] + P.gx[a] : 0.0, zg = on ? P.z[a] + P.gz[a] : 0.0;
+    const MdbcSums s = split_ghost_sums(sh, on, xg, zg, P, G, ph, AcceptFluidLike{}, j, l);
+    if (j == 0 && on) {
+      const float r = mdbc_density_from_sums(a, s, P, ph);
+      rho[a] = r;
+      p[a] = ph.eos.pressure(r);
+      c[a] = ph.eos.sound_speed(r);
+    }
+    __syncthreads();  // (the terms are reused by the next chunk)
+  }
 }
 
 // The gather (Eqs. 5, 8, 9, 10) and the step's reductions (warp shuffles, one atomic per warp).
@@ -620,6 +820,13 @@ __global__ void finish_kernel(Control* ctl, StepRecord* rec) {
       ctl->next_k = static_cast<unsigned long long>(floor(__ddiv_rn(__dadd_rn(t, ctl->tol_out), ctl->dt_out))) + 1ull;
       stop = true;
     }
+    if (ctl->dt_probe > 0.0) {  // the driver's probe rule (app/simulation.cpp), same operations
+      const double due_p = __dsub_rn(__dmul_rn(static_cast<double>(ctl->next_p), ctl->dt_probe), ctl->tol_probe);
+      if (t >= due_p) {
+        ctl->next_p = static_cast<unsigned long long>(floor(__ddiv_rn(__dadd_rn(t, ctl->tol_probe), ctl->dt_probe))) + 1ull;
+        stop = true;
+      }
+    }
     if (!(t < ctl->t_stop)) stop = true;
     if (ctl->step >= ctl->max_step) stop = true;
   }
@@ -665,8 +872,9 @@ __global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, const Contr
 }
 
 // Life cycle, pass 1 (CPU open_boundary_life_cycle): every live slot classified at t^n on the
-// state of the last step; type changes in place; counters; sort keys of the coming sort;
-// kObcToFluid particles listed as refill candidates (in any order: pass 3 sorts them).
+// state of the last step; type changes in place; counters; sort keys of the coming sort; every
+// operation that fills a buffer site (obc_site_of: refill, entry, recycling) listed as a
+// candidate (in any order: pass 3 sorts them and decides them in slot order, as the CPU loop).
 template <class Phys>
 __global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState* st, CellGridView G,
                                     double* x, const double* z, float* vx, float* vz, float* rho,
@@ -693,22 +901,32 @@ __global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState
       case kObcToFluid: {
         type[a] = kFluid;
         atomicAdd(&ctl->cnt_in[k], 1ull);
+        double xs = 0, zs = 0;
+        obc_site_of(*st, t, d, xa, za, xs, zs);
         const unsigned int i = atomicAdd(&ctl->n_cand, 1u);
-        if (i < kMaxCandidates)
-          cand[i] = RefillCandidate{a, k, xa - st->zone[k].normal * st->zone[k].width, za};
+        if (i < kMaxCandidates) cand[i] = RefillCandidate{a, k, xs, zs, kCandRefill};
         break;
       }
-      case kObcToBuffer:
-        type[a] = type_of_zone(k);
-        vx[a] = zone_velocity(*st, k, xa, za);
-        vz[a] = 0.f;
+      case kObcToBuffer: {  // mass out either way; the type is decided by pass 3
         atomicAdd(&ctl->cnt_out[k], 1ull);
+        double xs = 0, zs = 0;
+        obc_site_of(*st, t, d, xa, za, xs, zs);
+        const unsigned int i = atomicAdd(&ctl->n_cand, 1u);
+        if (i < kMaxCandidates) cand[i] = RefillCandidate{a, k, xs, zs, kCandEntry};
         break;
-      case kObcRemove:
+      }
+      case kObcRemove: {
+        double xs = 0, zs = 0;
+        if (obc_site_of(*st, t, d, xa, za, xs, zs)) {  // a buffer particle that may recycle
+          const unsigned int i = atomicAdd(&ctl->n_cand, 1u);
+          if (i < kMaxCandidates) cand[i] = RefillCandidate{a, k, xs, zs, kCandRecycle};
+          break;  // (its key is decided by pass 3)
+        }
         if (t == kFluid) atomicAdd(&ctl->cnt_out[k], 1ull);
         atomicAdd(&ctl->removed, 1ull);
         key = ncells + 1;
         break;
+      }
       case kObcDeactivate:
         key = ncells;
         break;
@@ -731,8 +949,9 @@ __global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState
   keys[a] = key;
 }
 
-// Life cycle, pass 2: a buffer particle that stays (active and kept, or inactive and not
-// activated) marks every candidate site of its zone within kObcRefillGap dp as taken.
+// Life cycle, pass 2: a buffer particle that stays one through this pass (active and kept or
+// deactivated, inactive, activated) marks every candidate site of its zone within
+// kObcRefillGap dp as taken.
 __global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x, const double* z,
                                    const std::uint8_t* type, const std::uint8_t* act,
                                    const RefillCandidate* cand, int* blocked, const Control* ctl) {
@@ -742,8 +961,9 @@ __global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= n || a >= ctl->n_live) return;
   const std::uint8_t t = type[a];
-  const bool stayer = a < ctl->n_act ? (act[a] == kObcKeep && (t == kInlet || t == kOutlet))
-                                     : act[a] != kObcActivate;
+  const bool stayer = a < ctl->n_act
+                          ? ((act[a] == kObcKeep || act[a] == kObcDeactivate) && (t == kInlet || t == kOutlet))
+                          : true;
   if (!stayer) return;
   const int k = zone_of_type(t);
   const double xa = x[a], za = z[a];
@@ -752,9 +972,13 @@ __global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x
       blocked[j] = 1;
 }
 
-// Life cycle, pass 3 (one thread): the candidates in slot order (the CPU's loop order); each
-// free site not taken by a site accepted before it gets a new buffer particle in the next free
-// slot (active below the imposed surface, else inactive), its id from the device counter.
+// Life cycle, pass 3 (one thread): the candidates in slot order (the CPU's loop order), each
+// accepted where its site is free (not taken by a stayer, pass 2, nor by a site accepted before
+// it): a refill gets a new buffer particle in the next free slot (active below the imposed
+// surface, else inactive), its id from the device counter; an entry becomes a buffer particle
+// with the imposed velocity (rejected: removed); a recycled buffer particle moves to its site
+// (active below the imposed surface, else inactive; rejected: removed). Removal and
+// deactivation are sort keys (ncells + 1, ncells).
 __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState* st, CellGridView G,
                                   double* x, double* z, float* vx, float* vz, float* rho,
                                   std::uint32_t* id, std::uint8_t* type, float* gx, float* gz,
@@ -779,6 +1003,7 @@ __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState
     cand[j] = c;
     blocked[j] = b;
   }
+  const std::uint32_t ncells = O.ncells;
   std::uint32_t s = ctl->n_live;
   for (unsigned int j = 0; j < nc; ++j) {
     const RefillCandidate c = cand[j];
@@ -787,7 +1012,31 @@ __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState
       if (blocked[i] == 2 && cand[i].zone == c.zone &&
           obc_site_taken(cand[i].xn - c.xn, cand[i].zn - c.zn, O.refill_r))
         free = false;
-    if (!free) continue;
+    const bool below = c.zn < zone_surface(*st, c.zone, c.xn);
+    if (c.kind == kCandEntry) {
+      if (free) {
+        type[c.slot] = type_of_zone(c.zone);
+        vx[c.slot] = zone_velocity(*st, c.zone, x[c.slot], z[c.slot]);
+        vz[c.slot] = 0.f;
+        blocked[j] = 2;
+      } else {
+        keys[c.slot] = ncells + 1;
+        ctl->removed += 1;
+      }
+      continue;
+    }
+    if (c.kind == kCandRecycle) {
+      if (free) {
+        x[c.slot] = c.xn;
+        keys[c.slot] = below ? static_cast<std::uint32_t>(G.cell_index(c.xn, c.zn)) : ncells;
+        blocked[j] = 2;
+      } else {
+        keys[c.slot] = ncells + 1;
+        ctl->removed += 1;
+      }
+      continue;
+    }
+    if (!free) continue;  // refill onto a taken site: none
     if (s >= cap) {
       ctl->fault = kFaultCapacity;
       ctl->stop = 1;
@@ -807,9 +1056,7 @@ __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState
     rho[s] = rho[c.slot];
     gx[s] = 0.f;
     gz[s] = 0.f;
-    keys[s] = c.zn < zone_surface(*st, c.zone, c.xn)
-                  ? static_cast<std::uint32_t>(G.cell_index(c.xn, c.zn))
-                  : O.ncells;
+    keys[s] = below ? static_cast<std::uint32_t>(G.cell_index(c.xn, c.zn)) : ncells;
     blocked[j] = 2;
     ++s;
     ctl->created += 1;
@@ -888,26 +1135,147 @@ __global__ void __launch_bounds__(kStripBlock) absorb_kernel(ObcParams O, const 
 
 // Imposed velocity and extrapolated density of the active buffer particles (buffer_impose;
 // reads fluid densities only, so writing the buffer entries in place is race-free), their EOS;
-// in the corrector also the state at t^n (vx0 != nullptr), as the CPU does.
+// in the corrector also the state at t^n (vx0 != nullptr), as the CPU does. Over the compact
+// list of the buffer slots (lists_kernel), a grid-stride loop up to *count as mdbc_kernel.
 template <class Phys>
-__global__ void impose_kernel(std::uint32_t n, ParticleView P, CellGridView G, const ObcState* st,
-                              Phys ph, float* vx, float* vz, float* rho, float* p, float* c,
-                              float* vx0, float* vz0, float* rho0, const Control* ctl) {
+__global__ void impose_kernel(const std::uint32_t* list, const unsigned int* count, ParticleView P,
+                              CellGridView G, const ObcState* st, Phys ph, float* vx, float* vz,
+                              float* rho, float* p, float* c, float* vx0, float* vz0, float* rho0,
+                              const Control* ctl) {
   if (ctl->stop) return;
-  const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
-  if (a >= n || a >= ctl->n_act) return;
-  const std::uint8_t t = P.type[a];
-  if (t != kInlet && t != kOutlet) return;
-  const BufferImposed r = buffer_impose(a, *st, P, G, ph);
-  vx[a] = r.vx;
-  vz[a] = r.vz;
-  rho[a] = r.rho;
-  p[a] = ph.eos.pressure(r.rho);
-  c[a] = ph.eos.sound_speed(r.rho);
-  if (vx0) {
-    vx0[a] = r.vx;
-    vz0[a] = r.vz;
-    rho0[a] = r.rho;
+  const unsigned int m = *count;
+  for (unsigned int i = blockIdx.x * blockDim.x + threadIdx.x; i < m; i += gridDim.x * blockDim.x) {
+    const std::uint32_t a = list[i];
+    const std::uint8_t t = P.type[a];
+    if (t != kInlet && t != kOutlet) continue;  // (never: the list holds buffer slots only)
+    const BufferImposed r = buffer_impose(a, *st, P, G, ph);
+    vx[a] = r.vx;
+    vz[a] = r.vz;
+    rho[a] = r.rho;
+    p[a] = ph.eos.pressure(r.rho);
+    c[a] = ph.eos.sound_speed(r.rho);
+    if (vx0) {
+      vx0[a] = r.vx;
+      vz0[a] = r.vz;
+      rho0[a] = r.rho;
+    }
+  }
+}
+
+
+// impose_kernel with the split gather (mdbc_split_kernel's layout) at the ghost node of
+// buffer_density_unclamped (buffer_ghost_x(x_a), z_a) with buffer_ghost_sums' filter; helper 0
+// writes what impose_kernel writes.
+template <class Phys, int kPB>
+__global__ void __launch_bounds__(kGhostHelpers * kPB) impose_split_kernel(
+    const std::uint32_t* list, const unsigned int* count, ParticleView P, CellGridView G,
+    const ObcState* st, Phys ph, float* vx, float* vz, float* rho, float* p, float* c, float* vx0,
+    float* vz0, float* rho0, const Control* ctl) {
+  if (ctl->stop) return;
+  __shared__ GhostTerms<kPB> sh;
+  const ObcState& S = *st;
+  const unsigned int m = *count;
+  const int j = threadIdx.x / kPB, l = threadIdx.x % kPB;
+  for (unsigned int base = blockIdx.x * kPB; base < m; base += gridDim.x * kPB) {
+    const unsigned int i = base + l;
+    const std::uint32_t a = i < m ? list[i] : kNoParticle;
+    const std::uint8_t t = a != kNoParticle ? P.type[a] : static_cast<std::uint8_t>(kFluid);
+    const bool on = t == kInlet || t == kOutlet;  // (always, for i < m)
+    const double xg = on ? buffer_ghost_x(S.zone[zone_of_type(t)], P.x[a]) : 0.0;
+    const double zg = on ? P.z[a] : 0.0;
+    const MdbcSums s = split_ghost_sums(sh, on, xg, zg, P, G, ph, AcceptFluid{}, j, l);
+    if (j == 0 && on) {
+      const BufferImposed r = buffer_impose_from_sums(a, S, P, ph, s);
+      vx[a] = r.vx;
+      vz[a] = r.vz;
+      rho[a] = r.rho;
+      p[a] = ph.eos.pressure(r.rho);
+      c[a] = ph.eos.sound_speed(r.rho);
+      if (vx0) {
+        vx0[a] = r.vx;
+        vz0[a] = r.vz;
+        rho0[a] = r.rho;
+      }
+    }
+    __syncthreads();  // (the terms are reused by the next chunk)
+  }
+}
+
+// ---------------------------------------------------------------- in-run probes
+// One probe (core/solver.h ProbeSpec) on the device: position, kind, its first value in out.
+struct ProbeDev {
+  double x, z;
+  int velocity;          // 0: eta (one value), 1: velocity (u, w)
+  std::uint32_t offset;  // index of its first value in out
+};
+
+// The CPU backend's sample_probes (physics/probe.h) on the current state (cell list of the
+// current positions in c.grid), one block per probe. A velocity probe: thread 0 calls
+// probe_velocity. An eta probe: probe_surface in pieces (probe.h, "in parallel pieces"): the
+// column extent with the grid rows split over the threads (min / max: exact in any order), the
+// mass sums of the scan heights split over the threads into sig (nz_max values per probe), then
+// thread 0 finds the down-crossing over them with probe_first_downcrossing; a scan longer than
+// nz_max (not expected: particles stay inside the domain) falls back to probe_surface itself.
+constexpr int kProbeBlock = 128;
+
+__global__ void __launch_bounds__(kProbeBlock) probe_kernel(const ProbeDev* pr, ProbeCloud c,
+                                                            WendlandKernel2D k, double dp, double rho0,
+                                                            double still_water_level, ProbeMethod pm,
+                                                            double* sig_all, int nz_max, double* out) {
+  const ProbeDev p = pr[blockIdx.x];
+  const int tid = threadIdx.x;
+  if (p.velocity) {  // (the same for the whole block)
+    if (tid == 0) {
+      const ProbeVelocity v = probe_velocity(c, k, p.x, p.z, pm.det_min);
+      out[p.offset] = v.u;
+      out[p.offset + 1] = v.w;
+    }
+    return;
+  }
+  __shared__ double s_lo[kProbeBlock], s_hi[kProbeBlock];
+  __shared__ int s_any[kProbeBlock];
+  const double two_h = 2.0 * static_cast<double>(k.h);
+  double lo = 0, hi = 0;
+  bool any = false;
+  for (int row = tid; row < c.grid.ncz; row += kProbeBlock) {
+    double a = 0, b = 0;
+    if (probe_column_extent_rows(c, p.x, two_h, row, row + 1, a, b)) {
+      if (!any || a < lo) lo = a;
+      if (!any || b > hi) hi = b;
+      any = true;
+    }
+  }
+  s_lo[tid] = lo;
+  s_hi[tid] = hi;
+  s_any[tid] = any ? 1 : 0;
+  __syncthreads();
+  for (int o = kProbeBlock / 2; o > 0; o >>= 1) {
+    if (tid < o && s_any[tid + o]) {
+      if (!s_any[tid] || s_lo[tid + o] < s_lo[tid]) s_lo[tid] = s_lo[tid + o];
+      if (!s_any[tid] || s_hi[tid + o] > s_hi[tid]) s_hi[tid] = s_hi[tid + o];
+      s_any[tid] = 1;
+    }
+    __syncthreads();
+  }
+  if (!s_any[0]) {  // no fluid in the column (the same for the whole block)
+    if (tid == 0) out[p.offset] = NAN;
+    return;
+  }
+  const double zlo = s_lo[0], dz = pm.dz_over_dp * dp;
+  const int nz = probe_scan_count(zlo, s_hi[0], two_h, dz);
+  if (nz > nz_max) {
+    if (tid == 0) out[p.offset] = probe_surface(c, k, p.x, dp, rho0, pm) - still_water_level;
+    return;
+  }
+  double* sig = sig_all + static_cast<std::size_t>(blockIdx.x) * nz_max;
+  for (int i = tid; i < nz; i += kProbeBlock) sig[i] = probe_mass_sum(c, k, p.x, zlo + dz * i);
+  __syncthreads();  // (global writes of this block, seen by thread 0 after the barrier)
+  if (tid == 0) {
+    const double zs = probe_first_downcrossing(zlo, dz, nz, pm.fraction * rho0, [&](double zk) {
+      const long long i = llround((zk - zlo) / dz);  // zk = zlo + dz i
+      return sig[i < 0 ? 0 : (i >= nz ? nz - 1 : i)];
+    });
+    out[p.offset] = zs - still_water_level;
   }
 }
 
@@ -961,6 +1329,7 @@ class SolverCuda final : public Solver {
     n_ = obc_ ? static_cast<std::uint32_t>(all.size()) : n_act;
     gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
+    ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
     lim_ = GuardLimits{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
                        static_cast<float>(cfg.rho_min), static_cast<float>(cfg.rho_max)};
 
@@ -981,6 +1350,25 @@ class SolverCuda final : public Solver {
       for (std::uint32_t i = 0; i < n_; ++i) ident[i] = i;
       ident_.upload(ident);
     }
+    // Compact index lists (lists_kernel): boundary slots for mDBC, buffer slots for
+    // buffer_impose. Launch sizes from the slots at start: the boundary count never changes
+    // (boundary particles are never created, removed or retyped); the buffer count moves
+    // around its initial value, so twice that many threads (the grid-stride loops cover any
+    // count, these only size the launches).
+    {
+      const ParticleSet& slots = obc_ ? all : ps_;
+      std::size_t nb = 0, nbuf = 0;
+      for (std::size_t i = 0; i < slots.size(); ++i) {
+        nb += slots.type[i] == kBoundary;
+        nbuf += slots.type[i] == kInlet || slots.type[i] == kOutlet;
+      }
+      list_bnd_.allocate(n_);
+      list_buf_.allocate(n_);
+      list_n_.allocate(2);
+      check(cudaMemset(list_n_.ptr, 0, 2 * sizeof(unsigned int)), "memset");
+      list_threads_bnd_ = static_cast<std::uint32_t>(std::max<std::size_t>(nb, 1));
+      list_threads_buf_ = static_cast<std::uint32_t>(std::min<std::size_t>(std::max<std::size_t>(2 * nbuf, 1), n_));
+    }
     ctl_.allocate(1);
     records_.allocate(std::max(1, opt_.max_batch));
     check(cudaMallocHost(reinterpret_cast<void**>(&records_h_),
@@ -993,6 +1381,10 @@ class SolverCuda final : public Solver {
     ctl_h_->tol_out = 1e-9 * cfg.dt_out;
     ctl_h_->dt_collapse = kDtCollapseFraction * cfg.cfl * cfg.h / cfg.c0;
     ctl_h_->next_k = 1;
+    // probes (look-ahead stops; the driver samples at t = 0 first, then probe 1 is due)
+    ctl_h_->dt_probe = cfg.probe_dt > 0 ? cfg.probe_dt : 0.0;
+    ctl_h_->tol_probe = 1e-9 * ctl_h_->dt_probe;
+    ctl_h_->next_p = 1;
     ctl_h_->max_step = opt_.max_steps >= 0 ? static_cast<unsigned long long>(opt_.max_steps) : ~0ull;
     ctl_h_->lookahead = opt_.lookahead ? 1 : 0;
     ctl_h_->bad = kNoParticle;
@@ -1127,14 +1519,14 @@ class SolverCuda final : public Solver {
     const CellGridView G = grid(start2_.ptr, order2_.ptr);
     eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     enqueue_cells(cur_.x.ptr, cur_.z.ptr, stream_);
+    if (need_lists()) enqueue_lists(stat_.type.ptr, stream_);
     if (obc_) {  // as the CPU: buffer conditions imposed at t before the evaluation
       obc_state_kernel<<<1, 256, 0, stream_>>>(obc_p_, 0, st_t_.ptr, ctl_.ptr);
-      impose_kernel<<<grid_of(n_, 128), 128, 0, stream_>>>(n_, P, G, st_t_.ptr, ph_, cur_.vx.ptr,
-                                                            cur_.vz.ptr, cur_.rho.ptr, p_.ptr,
-                                                            c_.ptr, nullptr, nullptr, nullptr, ctl_.ptr);
+      launch_impose(P, G, st_t_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, nullptr, nullptr,
+                    nullptr, stream_, ghost_);
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc)
-      mdbc_kernel<<<grid_of(n_, 128), 128, 0, stream_>>>(n_, P, G, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
+      launch_mdbc(P, G, cur_.rho.ptr, stream_, ghost_);
     launch_gather(P, G, stream_, gather_);
     check(cudaGetLastError(), "force kernels");
     check(cudaMemcpyAsync(ctl_h_, ctl_.ptr, sizeof(Control), cudaMemcpyDeviceToHost, stream_), "ctl");
@@ -1172,6 +1564,57 @@ class SolverCuda final : public Solver {
     return c;
   }
   std::string name() const override { return "cuda"; }
+
+  // ---- in-run probes (core/solver.h; the CPU's sample_probes): between steps, when no
+  // look-ahead step is pending (look-ahead batches stop at every probe time, finish_kernel).
+  // A cell list of the current positions (as the CPU builds one: the step's last list is from
+  // the half step) into start2_/order2_, which the next step rebuilds before reading them, so
+  // sampling changes nothing in the run; then one block per probe; only the values come back.
+  bool supports_probes() const override { return true; }
+
+  void sample_probes(const std::vector<ProbeSpec>& probes, std::vector<double>& out) override {
+    require_current("sample_probes()");
+    std::vector<ProbeDev> spec(probes.size());
+    std::size_t nv = 0;
+    for (std::size_t i = 0; i < probes.size(); ++i) {
+      const ProbeSpec& p = probes[i];
+      spec[i] = ProbeDev{p.x, p.z, p.kind == ProbeSpec::Kind::velocity ? 1 : 0,
+                         static_cast<std::uint32_t>(nv)};
+      nv += static_cast<std::size_t>(p.values());
+    }
+    out.assign(nv, 0.0);
+    if (probes.empty()) return;
+    if (probe_specs_.n != spec.size()) probe_specs_.allocate(spec.size());
+    if (probe_out_.n != nv) probe_out_.allocate(nv);
+    check(cudaMemcpyAsync(probe_specs_.ptr, spec.data(), spec.size() * sizeof(ProbeDev),
+                          cudaMemcpyHostToDevice, stream_), "probe upload");
+    reset_control(0, -1.0);  // stop = 0 for the cell-list kernels
+    check(cudaMemcpyAsync(ctl_.ptr, ctl_h_, sizeof(Control), cudaMemcpyHostToDevice, stream_), "ctl");
+    enqueue_cells(cur_.x.ptr, cur_.z.ptr, stream_);
+    ProbeCloud c;
+    c.type = stat_.type.ptr;
+    c.x = cur_.x.ptr;
+    c.z = cur_.z.ptr;
+    c.vx = cur_.vx.ptr;
+    c.vz = cur_.vz.ptr;
+    c.rho = cur_.rho.ptr;
+    c.mass = cfg_.mass_fluid;
+    c.grid = grid(start2_.ptr, order2_.ptr);
+    const WendlandKernel2D k = WendlandKernel2D::make(cfg_.h);
+    // scan heights per eta probe at most: the domain height + 2h over dz, with margin
+    const ProbeMethod pm;
+    const int nz_max = static_cast<int>(std::ceil((cfg_.domain_zmax - cfg_.domain_zmin + 4.0 * cfg_.h) /
+                                                  (pm.dz_over_dp * cfg_.dp))) + 8;
+    const std::size_t sig_n = probes.size() * static_cast<std::size_t>(nz_max);
+    if (probe_sig_.n != sig_n) probe_sig_.allocate(sig_n);
+    probe_kernel<<<static_cast<unsigned>(probes.size()), kProbeBlock, 0, stream_>>>(
+        probe_specs_.ptr, c, k, cfg_.dp, cfg_.rho0, cfg_.still_water_level, pm, probe_sig_.ptr,
+        nz_max, probe_out_.ptr);
+    check(cudaGetLastError(), "probe kernel");
+    check(cudaMemcpyAsync(out.data(), probe_out_.ptr, nv * sizeof(double), cudaMemcpyDeviceToHost,
+                          stream_), "probe download");
+    check(cudaStreamSynchronize(stream_), "probes");
+  }
 
   // ---- checkpoint / restart (core/solver.h SolverState; docs/engine.md "Restart").
   // The state between steps is the live slots [0, n_live) in the device's order (active by the
@@ -1280,6 +1723,8 @@ class SolverCuda final : public Solver {
     }
     k.absorb_dt = s.last_dt;
     k.next_k = next_output_after(s.t);
+    if (k.dt_probe > 0)  // the driver's next probe after a restart: probe_index_after(t)
+      k.next_p = static_cast<unsigned long long>(std::floor((s.t + k.tol_probe) / k.dt_probe)) + 1;
     if (absorbing_) {  // reference levels: kernel parameters, so the graph is captured again
       for (int z = 0; z < 2; ++z) {
         obc_p_.h0[z] = s.absorb_h0[z];
@@ -1296,6 +1741,7 @@ class SolverCuda final : public Solver {
 
   std::size_t pending() const { return count_ - pos_; }
   int gather_mode() const { return gather_; }
+  int ghost_mode() const { return ghost_; }
 
   // ---- benchmark support
   // Runs exactly `steps` steps through the graph (look-ahead control, no outputs expected).
@@ -1315,7 +1761,8 @@ class SolverCuda final : public Solver {
   unsigned long long pairs_run() const { return pairs_run_; }
 
   // One step, not graphed, with events between its phases; adds the times (ms) to acc.
-  void profile_step(std::vector<PhaseTime>& acc) {
+  // ghost: the layout of the mDBC / buffer ghost-node gathers (1 or kGhostHelpers) for this step.
+  void profile_step(std::vector<PhaseTime>& acc, int ghost) {
     reset_control(1, -1.0);
     check(cudaMemcpyAsync(ctl_.ptr, ctl_h_, sizeof(Control), cudaMemcpyHostToDevice, stream_), "ctl");
     std::vector<cudaEvent_t> ev;
@@ -1328,7 +1775,7 @@ class SolverCuda final : public Solver {
       names.push_back(name);
     };
     mark("");
-    enqueue_step(stream_, mark);
+    enqueue_step(stream_, mark, ghost);
     check(cudaMemcpyAsync(ctl_h_, ctl_.ptr, sizeof(Control), cudaMemcpyDeviceToHost, stream_), "ctl");
     check(cudaStreamSynchronize(stream_), "profile step");
     if (ctl_h_->fault || ctl_h_->rec_count != 1) throw std::runtime_error("profile: step failed");
@@ -1473,11 +1920,47 @@ class SolverCuda final : public Solver {
                                                          drho_.ptr, obc_, ctl_.ptr);
   }
 
+  // Buffer conditions (impose_kernel) over the buffer list, in the selected layout (1 thread or
+  // kGhostHelpers threads per listed particle); vx0 != nullptr: also the state at t^n.
+  void launch_impose(const ParticleView& P, const CellGridView& G, const ObcState* st, float* vx,
+                     float* vz, float* rho, float* vx0, float* vz0, float* rho0, cudaStream_t s,
+                     int mode) {
+    if (mode == kGhostHelpers)
+      impose_split_kernel<Phys, kGhostPB><<<grid_of(list_threads_buf_, kGhostPB), kGhostHelpers * kGhostPB, 0, s>>>(
+          list_buf_.ptr, list_n_.ptr + 1, P, G, st, ph_, vx, vz, rho, p_.ptr, c_.ptr, vx0, vz0, rho0,
+          ctl_.ptr);
+    else
+      impose_kernel<<<grid_of(list_threads_buf_, 128), 128, 0, s>>>(
+          list_buf_.ptr, list_n_.ptr + 1, P, G, st, ph_, vx, vz, rho, p_.ptr, c_.ptr, vx0, vz0, rho0,
+          ctl_.ptr);
+  }
+
+  // mDBC boundary densities (mdbc_kernel) over the boundary list, in the selected layout.
+  void launch_mdbc(const ParticleView& P, const CellGridView& G, float* rho, cudaStream_t s, int mode) {
+    if (mode == kGhostHelpers)
+      mdbc_split_kernel<Phys, kGhostPB><<<grid_of(list_threads_bnd_, kGhostPB), kGhostHelpers * kGhostPB, 0, s>>>(
+          list_bnd_.ptr, list_n_.ptr, P, G, rho, p_.ptr, c_.ptr, ph_, ctl_.ptr);
+    else
+      mdbc_kernel<<<grid_of(list_threads_bnd_, 128), 128, 0, s>>>(list_bnd_.ptr, list_n_.ptr, P, G, rho,
+                                                                  p_.ptr, c_.ptr, ph_, ctl_.ptr);
+  }
+
   // keys of (x, z), sort -> order2, cell starts 2.
   void enqueue_cells(const double* x, const double* z, cudaStream_t s) {
     keys_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, ncells_, x, z, grid_, keys_.ptr, ctl_.ptr);
     sort(order2_.ptr, s);
     cell_start_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, ncells_, skeys_.ptr, start2_.ptr, ctl_.ptr);
+  }
+
+  // The compact index lists need building when a kernel reads them (mDBC, open boundaries).
+  static constexpr bool kMdbc = Phys::boundary == BoundaryKind::mdbc;
+  bool need_lists() const { return obc_ || kMdbc; }
+
+  // Compact lists of the boundary and buffer slots among [0, n_act) by `type` (lists_kernel).
+  void enqueue_lists(const std::uint8_t* type, cudaStream_t s) {
+    check(cudaMemsetAsync(list_n_.ptr, 0, 2 * sizeof(unsigned int), s), "memset lists");
+    lists_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, type, list_bnd_.ptr, list_buf_.ptr, list_n_.ptr,
+                                                  ctl_.ptr);
   }
 
   void sort(std::uint32_t* order_out, cudaStream_t s) {
@@ -1488,10 +1971,11 @@ class SolverCuda final : public Solver {
   }
 
   // The kernels of one step, in stream order; mark(name) after each phase (profiling) or a
-  // no-op (graph capture).
+  // no-op (graph capture); ghost: the layout of the mDBC / buffer gathers (ghost_ but when
+  // profiling the other one).
   template <class Mark>
-  void enqueue_step(cudaStream_t s, Mark&& mark) {
-    const unsigned g256 = grid_of(n_, 256), g128 = grid_of(n_, 128);
+  void enqueue_step(cudaStream_t s, Mark&& mark, int ghost) {
+    const unsigned g256 = grid_of(n_, 256);
     Control* ctl = ctl_.ptr;
     // ---- between steps: [open-boundary life cycle], sort by cell and reorder (manage_particles)
     if (obc_) {
@@ -1516,6 +2000,12 @@ class SolverCuda final : public Solver {
         saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho.ptr, tmp_.id.ptr,
         tmp_.type.ptr, tmp_.gx.ptr, tmp_.gz.ptr, p_.ptr, c_.ptr, ph_, ctl);
     mark("sort + reorder");
+    // compact lists of the boundary and buffer slots: valid for the whole step (the slots do
+    // not move until the next sort; the predictor copies the sorted types into stat_ as they are)
+    if (need_lists()) {
+      enqueue_lists(tmp_.type.ptr, s);
+      mark("index lists");
+    }
     // ---- predictor: forces at t^n on the sorted state (order = identity)
     const ParticleView P1 = saved_view();
     const CellGridView G1 = grid(start1_.ptr, ident_.ptr);
@@ -1527,13 +2017,12 @@ class SolverCuda final : public Solver {
                                                 st_t_.ptr, ctl);
         mark("absorption");
       }
-      impose_kernel<<<g128, 128, 0, s>>>(n_, P1, G1, st_t_.ptr, ph_, saved_.vx.ptr, saved_.vz.ptr,
-                                         saved_.rho.ptr, p_.ptr, c_.ptr, nullptr, nullptr, nullptr,
-                                         ctl);
+      launch_impose(P1, G1, st_t_.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho.ptr, nullptr, nullptr,
+                    nullptr, s, ghost);
       mark("impose 1");
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
-      mdbc_kernel<<<g128, 128, 0, s>>>(n_, P1, G1, saved_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl);
+      launch_mdbc(P1, G1, saved_.rho.ptr, s, ghost);
       mark("mdbc 1");
     }
     launch_gather(P1, G1, s, gather_);
@@ -1555,13 +2044,12 @@ class SolverCuda final : public Solver {
     const ParticleView P2 = cur_view();
     const CellGridView G2 = grid(start2_.ptr, order2_.ptr);
     if (obc_) {  // imposed at t + dt/2, also the state at t^n of the buffer (CPU: corrector = true)
-      impose_kernel<<<g128, 128, 0, s>>>(n_, P2, G2, st_mid_.ptr, ph_, cur_.vx.ptr, cur_.vz.ptr,
-                                         cur_.rho.ptr, p_.ptr, c_.ptr, saved_.vx.ptr,
-                                         saved_.vz.ptr, saved_.rho.ptr, ctl);
+      launch_impose(P2, G2, st_mid_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, saved_.vx.ptr,
+                    saved_.vz.ptr, saved_.rho.ptr, s, ghost);
       mark("impose 2");
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
-      mdbc_kernel<<<g128, 128, 0, s>>>(n_, P2, G2, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl);
+      launch_mdbc(P2, G2, cur_.rho.ptr, s, ghost);
       mark("mdbc 2");
     }
     launch_gather(P2, G2, s, gather_);
@@ -1575,7 +2063,7 @@ class SolverCuda final : public Solver {
 
   void build_graph() {
     check(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal), "capture begin");
-    enqueue_step(stream_, [](const char*) {});
+    enqueue_step(stream_, [](const char*) {}, ghost_);
     check(cudaStreamEndCapture(stream_, &graph_), "capture end");
     check(cudaGraphInstantiate(&exec_, graph_, 0), "graph instantiate");
   }
@@ -1618,7 +2106,9 @@ class SolverCuda final : public Solver {
   // more, since the device stops exactly where it must and extra launches return at once.
   int batch_length() const {
     if (!(dt_last_ > 0)) return 1;
-    const double due = ctl_h_->next_k * cfg_.dt_out - ctl_h_->tol_out;
+    double due = ctl_h_->next_k * cfg_.dt_out - ctl_h_->tol_out;
+    if (ctl_h_->dt_probe > 0)  // the next probe time stops the batch too
+      due = std::min(due, static_cast<double>(ctl_h_->next_p) * ctl_h_->dt_probe - ctl_h_->tol_probe);
     double left = std::min(due, cfg_.t_end) - t_;
     double est = std::ceil(std::max(0.0, left) / dt_last_ * 1.02) + 2.0;
     if (opt_.max_steps >= 0)
@@ -1697,10 +2187,20 @@ class SolverCuda final : public Solver {
   DeviceArray<RefillCandidate> cand_;
   DeviceArray<int> blocked_;
   DeviceArray<double2> strip_part_;      // per-block strip weight sums
+  // compact index lists (lists_kernel): boundary slots, buffer slots, their two lengths
+  DeviceArray<std::uint32_t> list_bnd_, list_buf_;
+  DeviceArray<unsigned int> list_n_;
+  // threads (one-thread layout) or listed particles (split) that the mDBC / buffer launches
+  // are sized for (the grid-stride loops cover any list length)
+  std::uint32_t list_threads_bnd_ = 1, list_threads_buf_ = 1;
+  // in-run probes (sample_probes)
+  DeviceArray<ProbeDev> probe_specs_;
+  DeviceArray<double> probe_out_, probe_sig_;  // values; mass sums of the scan heights
   bool host_valid_ = false;
   std::uint32_t n_ = 0, ncells_ = 0;
   int key_bits_ = 1;
   int gather_ = 1;  // threads per particle in the gather: 1 or 3 (row split)
+  int ghost_ = kGhostHelpers;  // threads per listed particle in the mDBC / buffer gathers: 1 or 16
   CellGridView grid_;
   GuardLimits lim_{};
   double t_ = 0, dt_last_ = 0;
@@ -1755,10 +2255,12 @@ InteractionFields evaluate_forces(const RunConfig& cfg, const ParticleSet& ps) {
 
 BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long warmup,
                       long long steps, int profile_steps, int gather,
-                      const OpenBoundaryInputs& obc) {
+                      const OpenBoundaryInputs& obc, int ghost) {
   RunConfig cfg = cfg_in;
   cfg.t_end = 1e30;  // no output times, no end inside the benchmark
   cfg.dt_out = 1e30;
+  cfg.probes_file.clear();  // no probe stops either
+  cfg.probe_dt = 0;
   BenchResult res;
   res.device = device_name();
   res.particles = particles.size();
@@ -1772,6 +2274,7 @@ BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long 
     opt.lookahead = true;
     opt.max_batch = 4096;
     opt.gather = gather;
+    opt.ghost = ghost;
     SolverCuda<Phys> s(cfg, std::move(particles), ph, opt, obc);
     check(cudaMemGetInfo(&free1, &total), "meminfo");
     res.capacity = s.capacity();
@@ -1784,8 +2287,12 @@ BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long 
     res.steps_per_s = steps / res.wall_s;
     res.pairs_per_step = static_cast<double>(s.pairs_run() - p0) / steps;
     res.interactions_per_s_step = res.pairs_per_step * res.steps_per_s;
-    for (int i = 0; i < profile_steps; ++i) s.profile_step(res.phases);
+    res.ghost = s.ghost_mode();
+    res.ghost_other = res.ghost == 1 ? kGhostHelpers : 1;
+    for (int i = 0; i < profile_steps; ++i) s.profile_step(res.phases, res.ghost);
     for (auto& ph_t : res.phases) ph_t.us_per_step /= std::max(1, profile_steps);
+    for (int i = 0; i < profile_steps; ++i) s.profile_step(res.phases_other, res.ghost_other);
+    for (auto& ph_t : res.phases_other) ph_t.us_per_step /= std::max(1, profile_steps);
     double pairs_force = 0, pairs_other = 0;
     res.gather = s.gather_mode();
     res.force_us = s.time_force_kernel(20, pairs_force, res.gather);

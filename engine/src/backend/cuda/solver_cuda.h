@@ -2,7 +2,8 @@
 // solver_cuda.cu and runs the same physics functions (src/physics/) as the CPU backend:
 // mDBC/DBC boundary density, EOS, the interaction gathers, the CFL step, the symplectic
 // predictor/corrector, the instability guards, and the open inlet/outlet buffers (life cycle,
-// imposed values, inactive reservoir, refilling, Flather absorption) and the damping zone. See docs/performance.md for the design
+// imposed values, inactive reservoir, refilling, Flather absorption), the damping zone and
+// the in-run probes (physics/probe.h, sample_probes). See docs/performance.md for the design
 // (device radix sort by cell, one CUDA graph per step, dt reduced on the device, batches of
 // steps between output times) and the measured figures.
 #pragma once
@@ -27,18 +28,23 @@ std::string device_name();
 
 struct CudaOptions {
   // Look-ahead (the driver's mode): step() runs a batch of steps on the device, up to the
-  // step that reaches the next output time k*dt_out (the driver's rule), t_end, max_steps, an
-  // instability or max_batch steps, with no host round trip in between, and then hands the
-  // steps' reports back one per call. The caller must pass dt_limit = t_end - time() and may
-  // read particles()/pressure() only when no report is pending (pending() == 0), which holds
-  // at every output time, at the end and after an instability. Off: one step per call, any
-  // dt_limit, state readable after every step (tests).
+  // step that reaches the next output time k*dt_out or, with probes (cfg.probe_dt > 0), the
+  // next probe time j*probe_dt (the driver's rules), t_end, max_steps, an instability or
+  // max_batch steps, with no host round trip in between, and then hands the steps' reports
+  // back one per call. The caller must pass dt_limit = t_end - time() and may read
+  // particles()/pressure() or call sample_probes() only when no report is pending
+  // (pending() == 0), which holds at every output and probe time, at the end and after an
+  // instability. Off: one step per call, any dt_limit, state readable after every step (tests).
   bool lookahead = false;
   long long max_steps = -1;  // look-ahead only: never run past this step count (-1: none)
   int max_batch = 2048;      // look-ahead only: steps per batch at most
   // Threads per particle in the gather: 1, 3 (one per row of the 3x3 cell stencil, partial
   // sums added in shared memory) or 0 = by size (3 below 2 M particles).
   int gather = 0;
+  // Threads per listed particle in the mDBC and buffer ghost-node gathers (boundary densities,
+  // buffer_impose): 16 (the candidates' terms computed in parallel, added by one thread in the
+  // one-thread loop's order: the same sums) or 1 (the one-thread loop); any other value = 16.
+  int ghost = 0;
 };
 
 // Builds the CUDA solver for the physics selected by `cfg`. Throws std::runtime_error on
@@ -80,17 +86,20 @@ struct BenchResult {
   double bytes_per_particle = 0;       // device memory taken by the solver / particles
   double sim_time = 0;                 // simulated time reached
   std::vector<PhaseTime> phases;       // un-graphed step with events between phases
+  int ghost = 16;                      // threads per listed particle of the mDBC / buffer gathers
+  int ghost_other = 1;                 // the other layout (16 <-> 1), profiled after `phases`
+  std::vector<PhaseTime> phases_other; // the same profile with ghost_other
   std::size_t capacity = 0;            // device particle slots
   std::size_t n_active = 0, n_inactive = 0;  // at the end (open boundaries)
   std::uint64_t created = 0, removed = 0;     // since t = 0 (open boundaries)
 };
 
 // Runs `warmup` steps, then `steps` timed steps through the look-ahead path (a single batch
-// chain, no outputs), then `profile_steps` steps phase by phase, then times the gather kernel.
-// gather: as CudaOptions::gather.
+// chain, no outputs), then `profile_steps` steps phase by phase, as many again with the other
+// ghost-gather layout, then times the gather kernel. gather, ghost: as CudaOptions.
 BenchResult benchmark(const RunConfig& cfg, ParticleSet particles, long long warmup,
                       long long steps, int profile_steps, int gather = 0,
-                      const OpenBoundaryInputs& obc = OpenBoundaryInputs{});
+                      const OpenBoundaryInputs& obc = OpenBoundaryInputs{}, int ghost = 0);
 
 }  // namespace cuda
 }  // namespace wcf
