@@ -21,55 +21,14 @@
 #include "io/snapshot.h"
 #include "neighbour/cell_list.h"
 #include "physics/probe.h"
+#include "probe_fixture.h"
 #include "test_util.h"
 
 using namespace wcf;
 namespace fs = std::filesystem;
+using namespace wcf::probe_fixture;
 
 namespace {
-
-fs::path fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("wcf_cuda_probe_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
-void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> v;
-  std::stringstream ss(s);
-  for (std::string l; std::getline(ss, l);) v.push_back(l);
-  return v;
-}
-
-// A small still-water tank (0.4 m x 0.2 m, dp 0.02 m) with an eta probe and a velocity probe
-// sampled every probe_dt; outputs every 0.02 s (so most probe times are not output times).
-fs::path probe_tank(const std::string& name, double t_end, double probe_dt) {
-  const fs::path dir = fresh(name);
-  test::TankGeometry g;
-  g.length = 0.4;
-  g.depth = 0.2;
-  g.wall_top = 0.3;
-  RunConfig c = test::tank_config(g);
-  c.t_end = t_end;
-  c.dt_out = 0.02;
-  c.threads = 1;
-  c.probes_file = "probes.csv";
-  c.probe_dt = probe_dt;
-  const ParticleSet ps = test::still_water_tank(c, g);
-  spit(dir / "run.conf", format_run_config(c));
-  write_snapshot((dir / "particles.bin").string(), ps, nullptr,
-                 {"id", "type", "x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
-  spit(dir / "probes.csv", "name,kind,x,z\nmid,eta,0.2,\nv,velocity,0.2,0.1\n");
-  return dir;
-}
 
 RunOptions opts(const std::string& backend, long long max_steps = -1, bool restart = false) {
   RunOptions o;
@@ -173,8 +132,8 @@ TEST(ProbeBlocks, PiecesEqualProbeSurface) {
 // 1e-4 m/s (the CLI parity's velocity bound, docs/performance.md) of the CPU's.
 TEST(CudaProbes, DriverWritesTheCpuRows) {
   if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
-  const fs::path a = probe_tank("cpu", 0.06, 0.005);
-  const fs::path b = probe_tank("gpu", 0.06, 0.005);
+  const fs::path a = probe_tank("cuda_cpu", 0.06, 0.005);
+  const fs::path b = probe_tank("cuda_gpu", 0.06, 0.005);
   std::ostringstream err;
   ASSERT_EQ(run_case(a.string(), opts("cpu"), err), kExitOk) << err.str();
   ASSERT_EQ(run_case(b.string(), opts("cuda"), err), kExitOk) << err.str();
@@ -205,8 +164,8 @@ TEST(CudaProbes, DriverWritesTheCpuRows) {
 // device's next probe index is recomputed from the checkpoint's time as the driver does).
 TEST(CudaProbes, RestartKeepsTheSeries) {
   if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
-  const fs::path a = probe_tank("restart_a", 0.06, 0.005);
-  const fs::path b = probe_tank("restart_b", 0.06, 0.005);
+  const fs::path a = probe_tank("cuda_restart_a", 0.06, 0.005);
+  const fs::path b = probe_tank("cuda_restart_b", 0.06, 0.005);
   std::ostringstream err;
   ASSERT_EQ(run_case(a.string(), opts("cuda"), err), kExitOk) << err.str();
   ASSERT_EQ(run_case(b.string(), opts("cuda", 50), err), kExitOk) << err.str();

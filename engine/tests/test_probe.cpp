@@ -15,6 +15,7 @@
 #include "io/snapshot.h"
 #include "neighbour/cell_list.h"
 #include "physics/probe.h"
+#include "probe_fixture.h"
 #include "test_util.h"
 
 using namespace wcf;
@@ -213,49 +214,9 @@ TEST(RunConfigProbes, KeysAreReadAndChecked) {
   EXPECT_EQ(err(bad), "");
 }
 
+using namespace wcf::probe_fixture;
+
 namespace {
-
-fs::path fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("wcf_probe_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
-void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> v;
-  std::stringstream ss(s);
-  for (std::string l; std::getline(ss, l);) v.push_back(l);
-  return v;
-}
-
-// A small still-water tank with an eta probe and a velocity probe.
-fs::path probe_tank(const std::string& name, double t_end, double probe_dt) {
-  const fs::path dir = fresh(name);
-  test::TankGeometry g;
-  g.length = 0.4;
-  g.depth = 0.2;
-  g.wall_top = 0.3;
-  RunConfig c = test::tank_config(g);
-  c.t_end = t_end;
-  c.dt_out = 0.02;
-  c.threads = 1;
-  c.probes_file = "probes.csv";
-  c.probe_dt = probe_dt;
-  const ParticleSet ps = test::still_water_tank(c, g);
-  spit(dir / "run.conf", format_run_config(c));
-  write_snapshot((dir / "particles.bin").string(), ps, nullptr,
-                 {"id", "type", "x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
-  spit(dir / "probes.csv", "name,kind,x,z\nmid,eta,0.2,\nv,velocity,0.2,0.1\n");
-  return dir;
-}
 
 RunOptions quiet(long long max_steps = -1, bool restart = false) {
   RunOptions o;
