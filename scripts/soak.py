@@ -110,6 +110,15 @@ def sample_rss(pid: int, out: list[tuple[float, float, float]], stop: threading.
         stop.wait(0.2)
 
 
+def gencase_env() -> dict[str, str]:
+    """The environment for `python -m gencase`: this checkout's gencase and postproc first (a bare
+    python3 without the .venv's editable installs, as on the device machine, finds them too)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "gencase"), str(ROOT / "postproc")]
+                                        + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+    return env
+
+
 def run_engine(engine: Path, case_dir: Path, backend: str) -> tuple[int, float, list[tuple[float, float, float]]]:
     """Runs the engine, sampling its memory; returns (exit status, wall s, rss samples)."""
     rss: list[tuple[float, float, float]] = []
@@ -273,7 +282,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         cmd = [sys.executable, "-m", "gencase", str(ROOT / c.xml), str(case_dir), "--force"]
         for s in sets:
             cmd += ["--set", s]
-        res = subprocess.run(cmd, capture_output=True, text=True)
+        res = subprocess.run(cmd, capture_output=True, text=True, env=gencase_env())
         if res.returncode != 0:
             print(f"soak: {n}: gencase failed:\n{res.stderr}", file=sys.stderr)
             status = 1
