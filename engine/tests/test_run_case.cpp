@@ -105,6 +105,25 @@ TEST(RunCase, InstabilityNamesParticleAndKeepsSnapshots) {
   EXPECT_TRUE(fs::exists(dir / "out" / "snap_00001.bin"));
   const auto log = lines_of(dir / "out" / "run.log");
   EXPECT_NE(log.back().find("instability"), std::string::npos);
+  // the state of the failing step: the particle is outside the box there, after the last snapshot
+  EXPECT_NE(msg.find("the state at the failure: "), std::string::npos) << msg;
+  const Snapshot f = read_snapshot((dir / "out" / "failure.bin").string());
+  EXPECT_EQ(f.particles.size(), ps.size());
+  bool found = false;
+  for (std::size_t i = 0; i < f.particles.size(); ++i) {
+    if (f.particles.id[i] != ps.id[victim]) continue;
+    found = true;
+    EXPECT_GT(f.particles.z[i], 0.8) << "the victim is above the box in the failure state";
+  }
+  EXPECT_TRUE(found);
+  auto snap = [&](int k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "snap_%05d.bin", k);
+    return dir / "out" / name;
+  };
+  int last = 0;
+  while (fs::exists(snap(last + 1))) ++last;
+  EXPECT_GT(f.time, read_snapshot(snap(last).string()).time);
 }
 
 TEST(RunCase, BadInputExitsWithTwo) {

@@ -489,9 +489,22 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
       pairs_since += rep.pairs;
       ++steps_since;
       if (rep.failed) {
+        // The state at the failing step goes to out/failure.bin (snapshot format, not a
+        // snap_ name: restart and the gauges never read it), for the post-mortem: where the
+        // particle came from and what surrounded it. A failure to write it is reported, the
+        // exit status stays the instability's.
+        std::string dump = "; the state at the failure: " + (out / "failure.bin").string();
+        try {
+          const ParticleSet& cur = solver->particles();
+          if (want_p) solver->pressure(pbuf);
+          write_snapshot((out / "failure.bin").string(), cur, want_p ? &pbuf : nullptr,
+                         cfg.output_fields, solver->time(), solver->step_count(), opt.fsync);
+        } catch (const std::exception& e) {
+          dump = std::string("; the state at the failure could not be written: ") + e.what();
+        }
         const std::string msg = "wcf-engine: " + rep.instability.describe() +
                                 "; snapshots written so far are kept (" +
-                                std::to_string(n_snap) + ")";
+                                std::to_string(n_snap) + ")" + dump;
         err << msg << '\n';
         log->message(msg);
         return kExitInstability;
