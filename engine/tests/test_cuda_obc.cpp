@@ -359,15 +359,7 @@ std::vector<double> host_probes(const RunConfig& c, const ParticleSet& ps,
   cells.configure(c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax,
                   2.0 * c.h * (1.0 + 1e-6));
   cells.build(ps.x.data(), ps.z.data(), ps.size());
-  ProbeCloud pc;
-  pc.type = ps.type.data();
-  pc.x = ps.x.data();
-  pc.z = ps.z.data();
-  pc.vx = ps.vx.data();
-  pc.vz = ps.vz.data();
-  pc.rho = ps.rho.data();
-  pc.mass = c.mass_fluid;
-  pc.grid = cells.view();
+  const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, cells.view());
   const WendlandKernel2D k = WendlandKernel2D::make(c.h);
   const ProbeMethod pm;
   std::vector<double> out;

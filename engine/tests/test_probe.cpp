@@ -31,16 +31,7 @@ struct Cloud {
   double dp = 0.02, h = 0, L = 1.0, d = 0.4, rho0 = 1000.0, mass = 0;
   ProbeCloud view() {
     cells.build(ps.x.data(), ps.z.data(), ps.size());
-    ProbeCloud c;
-    c.type = ps.type.data();
-    c.x = ps.x.data();
-    c.z = ps.z.data();
-    c.vx = ps.vx.data();
-    c.vz = ps.vz.data();
-    c.rho = ps.rho.data();
-    c.mass = mass;
-    c.grid = cells.view();
-    return c;
+    return probe_cloud(ps, mass, cells.view());
   }
 };
 

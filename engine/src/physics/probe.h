@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/particles.h"
 #include "core/types.h"
 #include "neighbour/cell_list.h"
 #include "physics/kernel_wendland.h"
@@ -48,6 +49,21 @@ struct ProbeCloud {
   double mass = 0;  // fluid particle mass m [kg/m]
   CellGridView grid;
 };
+
+// The cloud of a host particle set (the CPU backend and the tests); grid: a cell list built from
+// ps's current positions.
+inline ProbeCloud probe_cloud(const ParticleSet& ps, double mass, const CellGridView& grid) {
+  ProbeCloud c;
+  c.type = ps.type.data();
+  c.x = ps.x.data();
+  c.z = ps.z.data();
+  c.vx = ps.vx.data();
+  c.vz = ps.vz.data();
+  c.rho = ps.rho.data();
+  c.mass = mass;
+  c.grid = grid;
+  return c;
+}
 
 // sigma(x, z) = sum_b m_b W(|r - r_b|) over fluid particles b.
 WCF_HD inline double probe_mass_sum(const ProbeCloud& c, const WendlandKernel2D& k, double x,

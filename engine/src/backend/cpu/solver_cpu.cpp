@@ -151,15 +151,7 @@ class SolverCpu final : public Solver {
   bool supports_probes() const override { return true; }
   void sample_probes(const std::vector<ProbeSpec>& probes, std::vector<double>& out) override {
     probe_cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
-    ProbeCloud c;
-    c.type = ps_.type.data();
-    c.x = ps_.x.data();
-    c.z = ps_.z.data();
-    c.vx = ps_.vx.data();
-    c.vz = ps_.vz.data();
-    c.rho = ps_.rho.data();
-    c.mass = cfg_.mass_fluid;
-    c.grid = probe_cells_.view();
+    const ProbeCloud c = probe_cloud(ps_, cfg_.mass_fluid, probe_cells_.view());
     const WendlandKernel2D k = WendlandKernel2D::make(cfg_.h);
     const ProbeMethod pm;
     std::vector<std::size_t> offset(probes.size() + 1, 0);
