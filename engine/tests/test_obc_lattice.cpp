@@ -108,3 +108,30 @@ TEST(ObcLattice, SiteTakenWithinTheRefillGap) {
   EXPECT_TRUE(obc_site_taken(0.7 * dp, 0.0, r));
   EXPECT_TRUE(obc_site_taken(0.5 * dp, 0.5 * dp, r));  // 0.707 dp: the farthest point of a lattice cell
 }
+
+TEST(ObcLattice, EntryOntoATakenSiteReturnsOnlyIntoAnEnteringFlow) {
+  const double dp = 0.02;
+  double xb = 0;
+  float vb = 0.f;
+  // inflow at the inlet (u > 0 enters the fluid): mirrored across the interface x = 0 with the
+  // imposed velocity
+  const ObcState in = three_section_state(dp, 0.1f);
+  ASSERT_TRUE(obc_entry_return(in, 0, -0.004, 0.12, xb, vb));
+  EXPECT_DOUBLE_EQ(xb, 0.004);
+  EXPECT_FLOAT_EQ(vb, 0.1f);
+  // outflow at the inlet: removed
+  const ObcState back = three_section_state(dp, -0.1f);
+  EXPECT_FALSE(obc_entry_return(back, 0, -0.004, 0.12, xb, vb));
+  // no flow: removed (nothing carries it back)
+  const ObcState still = three_section_state(dp, 0.0f);
+  EXPECT_FALSE(obc_entry_return(still, 0, -0.004, 0.12, xb, vb));
+  // outlet (interface 0.6, normal -1) with a following current u > 0: the flow leaves the fluid
+  EXPECT_FALSE(obc_entry_return(in, 1, 0.603, 0.2, xb, vb));
+  // ... and with an opposing one it enters the fluid: mirrored to 0.597
+  ObcState opp = in;
+  static const float cz[2] = {0.f, 0.3f}, cu[2] = {-0.05f, -0.05f};
+  opp.current = ProfileTable{2, cz, cu};
+  ASSERT_TRUE(obc_entry_return(opp, 1, 0.603, 0.2, xb, vb));
+  EXPECT_NEAR(xb, 0.597, 1e-12);
+  EXPECT_FLOAT_EQ(vb, -0.05f);
+}

@@ -4,8 +4,13 @@
    d = 0.66 m, L = 4.52 m; dp = 0.06 m (d/dp = 11), 16 s): surface elevation at mid-domain
    (x = 6 m) against linear theory, RMSE by Eq. 33 over 8-16 s (the wave front passes x = 6 m at
    about 3.3 s), below 0.25 at this resolution (H/dp = 1.7; the paper reaches 0.093 for its
-   Stokes wave at dp = 0.02 m, H/dp = 7.5); reflection from the damped end small: the envelope of
-   eta along 2..10 m over 10-16 s gives K_r = (H_max - H_min) / (H_max + H_min) below 0.15.
+   Stokes wave at dp = 0.02 m, H/dp = 7.5); reflection from the damped end small: the wave height
+   H(x) (max - min of eta over 10-16 s at 33 stations along 2..10 m) is fitted by
+   H0 (1 + s (x - 6)) + C cos(2kx) + S sin(2kx) (the envelope of a partially standing wave, with a
+   linear decay along the flume); K_r = sqrt(C^2 + S^2) / H0 below 0.10 (measured 0.014-0.018; a
+   reflecting end gives the order of 1), and the decay over the 8 m below 40 % (measured 32 %:
+   numerical dissipation at H/dp = 1.7). (The earlier measure (H_max - H_min)/(H_max + H_min) mixed
+   the two: 0.15-0.17 of it was the decay.)
 2. The same wave on a following uniform current of 0.1 m/s (damping on vz only, beta = 300, as the
    paper does with a current): no NaN (the run ends normally), mass balance exact, the buffers keep
    their population (within 20 %: no particles piling up or stranded in them), nothing escapes
@@ -28,7 +33,8 @@ from postproc.snapshot import list_snapshots, read_snapshot
 from integration_lib import CASES, gencase, run_engine
 
 RMSE_BOUND = 0.25
-KR_BOUND = 0.15
+KR_BOUND = 0.10
+DECAY_BOUND = 0.40
 
 
 @pytest.fixture(scope="module")
@@ -66,12 +72,36 @@ def test_eta_at_mid_domain_against_linear_theory(wave: Path) -> None:
     assert err < RMSE_BOUND, f"RMSE(eta) at x = 6 m over 8-16 s = {err:.3f}"
 
 
+def envelope_fit(xs: np.ndarray, height: np.ndarray, k: float) -> tuple[float, float, float]:
+    """Wave height along the flume fitted as H0 (1 + s (x - x_mid)) + C cos 2kx + S sin 2kx:
+    returns (H0, K_r = sqrt(C^2 + S^2) / H0, decay = -s (x_max - x_min))."""
+    xm = 0.5 * (xs[0] + xs[-1])
+    basis = np.c_[np.ones_like(xs), xs - xm, np.cos(2 * k * xs), np.sin(2 * k * xs)]
+    (h0, slope, c, s), *_ = np.linalg.lstsq(basis, height, rcond=None)
+    return float(h0), float(np.hypot(c, s) / h0), float(-slope * (xs[-1] - xs[0]) / h0)
+
+
+def test_envelope_fit_recovers_reflection_and_decay() -> None:
+    # a partially standing wave, K_r = 0.3, on a 30 % linear decay: the envelope of
+    # a_i e^{i(kx)} + K a_i e^{-i(kx)} has height 2 a_i |1 + K e^{-2ikx}| ~ H (1 + K cos 2kx)
+    k, xs = 2.0 * np.pi / 4.52, np.linspace(2.0, 10.0, 33)
+    trend = 0.1 * (1.0 - 0.3 * (xs - 6.0) / 8.0)
+    height = trend * np.abs(1.0 + 0.3 * np.exp(-2j * k * xs + 0.7j))
+    h0, kr, decay = envelope_fit(xs, height, k)
+    assert kr == pytest.approx(0.3, abs=0.03) and kr > KR_BOUND
+    assert decay == pytest.approx(0.3, abs=0.03)
+    h0, kr, decay = envelope_fit(xs, trend, k)  # no reflection at all
+    assert kr < 1e-9
+
+
 def test_reflection_from_the_damped_end_is_small(wave: Path) -> None:
     xs = np.linspace(2.0, 10.0, 33)  # spacing 0.25 m < L/4
     _, eta = eta_along(wave, xs, 10.0, 16.0)
     height = eta.max(axis=0) - eta.min(axis=0)
-    kr = (height.max() - height.min()) / (height.max() + height.min())
-    assert kr < KR_BOUND, f"K_r = {kr:.3f}; H(x) = {np.round(height, 3)}"
+    h0, kr, decay = envelope_fit(xs, height, 2.0 * np.pi / 4.52)  # L from linear dispersion
+    where = f"H0 = {h0:.4f} m, decay {decay:.3f} over 8 m; H(x) = {np.round(height, 3)}"
+    assert kr < KR_BOUND, f"K_r = {kr:.3f}; {where}"
+    assert decay < DECAY_BOUND, where
 
 
 def test_wave_on_current_stable_balanced_nothing_stranded(wave_current: Path) -> None:

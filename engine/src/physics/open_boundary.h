@@ -152,7 +152,8 @@ WCF_HD inline ObcDecision obc_classify_inactive(const ObcState& s, std::uint8_t 
 //  - refill: an active buffer particle that crosses into the fluid (kObcToFluid) is replaced
 //    one buffer width behind it, x - n W;
 //  - entry: a fluid particle that enters a buffer below its surface (kObcToBuffer) becomes a
-//    buffer particle where it is; on a taken site it is removed instead (counted as mass out);
+//    buffer particle where it is; on a taken site it is returned (obc_entry_return) where the
+//    imposed flow at it enters the fluid, else removed (counted as mass out);
 //  - recycling: an active buffer particle beyond the far side (kObcRemove of a buffer type)
 //    is moved one buffer width forward, x + n W (the site the receding lattice vacated next to
 //    the interface), where the flow there leaves the fluid; elsewhere, or on a taken site, it
@@ -194,6 +195,24 @@ WCF_HD inline bool obc_site_of(const ObcState& s, std::uint8_t t, const ObcDecis
     return b.normal * zone_velocity(s, d.zone, xs, zs) < 0.0;
   }
   return false;
+}
+
+// A fluid particle that entered a buffer onto a taken site (it would sit on a buffer particle):
+// where the imposed flow at it enters the fluid (n u > 0), its crossing is not outflow (noise of
+// the particle positions at the interface, the free surface moving over it) and it is returned
+// across the interface, mirrored (x -> 2 x_iface - x) with the imposed velocity, staying fluid;
+// where the flow leaves the fluid it is removed (mass out). Returns true where it is returned,
+// with its new x and vx. Removing it everywhere (the first version of the lattice rule) made the
+// interface a one-way valve: test 3 at dp 0.06 lost 43 kg/m of fluid in 10 s and 7 % of the
+// focused crest; keeping it as buffer on the taken site, or as fluid inside the buffer, sank
+// fluid through the bed next to the inlet (docs/stability.md, "The entry rule, varied").
+WCF_HD inline bool obc_entry_return(const ObcState& s, int k, double x, double z, double& x_back,
+                                    float& vx_back) {
+  const float u = zone_velocity(s, k, x, z);
+  if (!(s.zone[k].normal * u > 0.0)) return false;
+  x_back = buffer_ghost_x(s.zone[k], x);
+  vx_back = u;
+  return true;
 }
 
 // x after a wrap: shifted by W back into the buffer.

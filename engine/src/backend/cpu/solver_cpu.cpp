@@ -480,11 +480,19 @@ class SolverCpu final : public Solver {
           break;
         }
         case kObcToBuffer:
-          counters_.mass_out[k] += m;
-          if (!site_free(k, xs, zs)) {  // entry onto a taken site: removed
+          if (!site_free(k, xs, zs)) {  // entry onto a taken site: returned or removed
+            double xb = 0;
+            float vb = 0.f;
+            if (obc_entry_return(st, k, ps_.x[a], ps_.z[a], xb, vb)) {
+              ps_.x[a] = xb;
+              ps_.vx[a] = vb;
+              break;
+            }
+            counters_.mass_out[k] += m;
             ++removed_;
             continue;
           }
+          counters_.mass_out[k] += m;
           occupied_.push_back({xs, zs, k});
           ps_.type[a] = type_of_zone(k);
           ps_.vx[a] = zone_velocity(st, k, ps_.x[a], ps_.z[a]);

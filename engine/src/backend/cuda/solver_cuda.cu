@@ -158,7 +158,7 @@ constexpr unsigned int kMaxCandidates = 1u << 14;
 // obc_site_of), decided in slot order by pass 3.
 enum CandidateKind : int {
   kCandRefill = 0,   // kObcToFluid: a new buffer particle at the back, x - n W
-  kCandEntry = 1,    // kObcToBuffer: the fluid particle becomes buffer where it is, else removed
+  kCandEntry = 1,    // kObcToBuffer: the fluid particle becomes buffer where it is, else returned or removed
   kCandRecycle = 2,  // kObcRemove of a buffer particle: moved to x + n W, else removed
 };
 
@@ -907,7 +907,7 @@ __global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState
         if (i < kMaxCandidates) cand[i] = RefillCandidate{a, k, xs, zs, kCandRefill};
         break;
       }
-      case kObcToBuffer: {  // mass out either way; the type is decided by pass 3
+      case kObcToBuffer: {  // mass out unless pass 3 returns it into the fluid; the type is decided there
         atomicAdd(&ctl->cnt_out[k], 1ull);
         double xs = 0, zs = 0;
         obc_site_of(*st, t, d, xa, za, xs, zs);
@@ -976,7 +976,8 @@ __global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x
 // accepted where its site is free (not taken by a stayer, pass 2, nor by a site accepted before
 // it): a refill gets a new buffer particle in the next free slot (active below the imposed
 // surface, else inactive), its id from the device counter; an entry becomes a buffer particle
-// with the imposed velocity (rejected: removed); a recycled buffer particle moves to its site
+// with the imposed velocity (rejected: returned into the fluid where the imposed flow enters it,
+// obc_entry_return, else removed); a recycled buffer particle moves to its site
 // (active below the imposed surface, else inactive; rejected: removed). Removal and
 // deactivation are sort keys (ncells + 1, ncells).
 __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState* st, CellGridView G,
@@ -1014,11 +1015,18 @@ __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState
         free = false;
     const bool below = c.zn < zone_surface(*st, c.zone, c.xn);
     if (c.kind == kCandEntry) {
+      double xb = 0;
+      float vb = 0.f;
       if (free) {
         type[c.slot] = type_of_zone(c.zone);
         vx[c.slot] = zone_velocity(*st, c.zone, x[c.slot], z[c.slot]);
         vz[c.slot] = 0.f;
         blocked[j] = 2;
+      } else if (obc_entry_return(*st, c.zone, x[c.slot], z[c.slot], xb, vb)) {
+        x[c.slot] = xb;  // returned into the fluid: not mass out after all
+        vx[c.slot] = vb;
+        keys[c.slot] = static_cast<std::uint32_t>(G.cell_index(xb, z[c.slot]));
+        ctl->cnt_out[c.zone] -= 1ull;
       } else {
         keys[c.slot] = ncells + 1;
         ctl->removed += 1;
