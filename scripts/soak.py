@@ -40,6 +40,7 @@ sys.path[:0] = [str(ROOT / "postproc"), str(ROOT / "gencase")]
 from postproc.gauges import surface_profile  # noqa: E402
 from postproc.runconf import KernelParams, read_run_conf  # noqa: E402
 from postproc.snapshot import list_snapshots, read_snapshot  # noqa: E402
+from stability import gencase_env  # noqa: E402  (scripts/stability.py, beside this file)
 
 PAPER_DURATION = 32.0  # s: the paper's current and wave-current runs (cases/paper/test04..12)
 
@@ -108,15 +109,6 @@ def sample_rss(pid: int, out: list[tuple[float, float, float]], stop: threading.
         except (OSError, IndexError, ValueError):
             return
         stop.wait(0.2)
-
-
-def gencase_env() -> dict[str, str]:
-    """The environment for `python -m gencase`: this checkout's gencase and postproc first (a bare
-    python3 without the .venv's editable installs, as on the device machine, finds them too)."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "gencase"), str(ROOT / "postproc")]
-                                        + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
-    return env
 
 
 def run_engine(engine: Path, case_dir: Path, backend: str) -> tuple[int, float, list[tuple[float, float, float]]]:

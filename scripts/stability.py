@@ -146,7 +146,10 @@ def gencase_argv(xml: Path, case_dir: Path, overrides: Sequence[str]) -> list[st
     return argv
 
 
-def _env() -> dict[str, str]:
+def gencase_env() -> dict[str, str]:
+    """The environment for `python -m gencase` and the postproc CLIs: this checkout's gencase and
+    postproc first (a bare python3 without the .venv's editable installs, as on the device
+    machine, finds them too). Also used by scripts/soak.py."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "gencase"), str(ROOT / "postproc")]
                                         + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
@@ -159,7 +162,7 @@ def run_point(pt: LadderPoint, work: Path, engine: Path, threads: int | None = N
     o = Outcome(axis=pt.axis, label=pt.label, overrides=" ".join(pt.overrides))
     case_dir = work / f"{pt.axis}_{re.sub(r'[^A-Za-z0-9_.-]+', '_', pt.label)}"
     o.case_dir = str(case_dir)
-    g = subprocess.run(gencase_argv(pt.xml, case_dir, pt.overrides), capture_output=True, text=True, env=_env())
+    g = subprocess.run(gencase_argv(pt.xml, case_dir, pt.overrides), capture_output=True, text=True, env=gencase_env())
     if g.returncode != 0:
         o.status, o.rc = "refused", g.returncode
         o.message = (g.stderr.strip().splitlines() or [""])[-1]
@@ -259,7 +262,7 @@ def blocking_threshold(xml: Path, lo: float, hi: float, tol: float = 0.005) -> t
     starts refusing; returns (the last accepted value, the refusal message at the first refused)."""
     def refused(u: float) -> str:
         r = subprocess.run([sys.executable, "-m", "gencase", "inspect", str(xml),
-                            "--set", f"current.surface_velocity={u:.6g}"], capture_output=True, text=True, env=_env())
+                            "--set", f"current.surface_velocity={u:.6g}"], capture_output=True, text=True, env=gencase_env())
         return r.stderr.strip().splitlines()[-1] if r.returncode else ""
 
     if refused(lo):

@@ -7,8 +7,10 @@
    Stokes wave at dp = 0.02 m, H/dp = 7.5); reflection from the damped end small: the wave height
    H(x) (max - min of eta over 10-16 s at 33 stations along 2..10 m) is fitted by
    H0 (1 + s (x - 6)) + C cos(2kx) + S sin(2kx) (the envelope of a partially standing wave, with a
-   linear decay along the flume); K_r = sqrt(C^2 + S^2) / H0 below 0.10 (measured 0.014-0.018; a
-   reflecting end gives the order of 1), and the decay over the 8 m below 40 % (measured 32 %:
+   linear decay along the flume); K_r = sqrt(C^2 + S^2) / H0 below 0.10 (measured 0.014-0.018; the
+   estimator recovers K_r = 0.3 on a synthetic standing wave; in this 16-s window even an end with
+   neither damping nor outlet absorption shows only 0.055, its reflection reaching the stations in
+   the last seconds), and the decay over the 8 m below 40 % (measured 32 %:
    numerical dissipation at H/dp = 1.7). (The earlier measure (H_max - H_min)/(H_max + H_min) mixed
    the two: 0.15-0.17 of it was the decay.)
 2. The same wave on a following uniform current of 0.1 m/s (damping on vz only, beta = 300, as the

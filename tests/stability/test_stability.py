@@ -72,7 +72,7 @@ def test_opposing_current_at_blocking_is_refused(stab, tmp_path):
     def gencase(u: float) -> subprocess.CompletedProcess:
         return subprocess.run([sys.executable, "-m", "gencase", "inspect", str(stab.T12),
                                "--set", f"current.surface_velocity={u}"], capture_output=True, text=True,
-                              env=stab._env())
+                              env=stab.gencase_env())
 
     ok = gencase(-0.3)
     assert ok.returncode == 0, ok.stderr

@@ -418,11 +418,15 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     pairs_since = 0;
     last_row_step = r.step;
   };
-  auto write_snap = [&]() {
+  // The current state in the snapshot format (the output times' snapshots, the failure state).
+  auto write_state = [&](const fs::path& path) {
     const ParticleSet& cur = solver->particles();
     if (want_p) solver->pressure(pbuf);
-    write_snapshot(snapshot_name(out, n_snap), cur, want_p ? &pbuf : nullptr, cfg.output_fields,
+    write_snapshot(path.string(), cur, want_p ? &pbuf : nullptr, cfg.output_fields,
                    solver->time(), solver->step_count(), opt.fsync);
+  };
+  auto write_snap = [&]() {
+    write_state(snapshot_name(out, n_snap));
     ++n_snap;
   };
   // After the snapshot and the row of an output time (and at the end): the logs are synced
@@ -495,10 +499,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
         // exit status stays the instability's.
         std::string dump = "; the state at the failure: " + (out / "failure.bin").string();
         try {
-          const ParticleSet& cur = solver->particles();
-          if (want_p) solver->pressure(pbuf);
-          write_snapshot((out / "failure.bin").string(), cur, want_p ? &pbuf : nullptr,
-                         cfg.output_fields, solver->time(), solver->step_count(), opt.fsync);
+          write_state(out / "failure.bin");
         } catch (const std::exception& e) {
           dump = std::string("; the state at the failure could not be written: ") + e.what();
         }
