@@ -96,6 +96,7 @@ set(WCF_TEST_SOURCES
   tests/test_eos.cpp
   tests/test_timestep.cpp
   tests/test_mdbc.cpp
+  tests/test_wall_guard.cpp
   tests/test_density_diffusion.cpp
   tests/test_interaction.cpp
   tests/test_snapshot.cpp

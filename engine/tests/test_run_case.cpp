@@ -131,13 +131,19 @@ TEST(RunCase, BadInputExitsWithTwo) {
   ParticleSet ps;
   const fs::path dir = make_case("bad", c, ps);
   write_case(dir, c, ps);
+  int lines = 0;
+  {
+    std::ifstream in(dir / "run.conf");
+    for (std::string l; std::getline(in, l);) ++lines;
+  }
   {
     std::ofstream f(dir / "run.conf", std::ios::app);
     f << "bogus = 1\n";
   }
   std::ostringstream err;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err), kExitBadInput);
-  EXPECT_NE(err.str().find("run.conf:50: unknown key 'bogus'"), std::string::npos) << err.str();
+  const std::string where = "run.conf:" + std::to_string(lines + 1) + ": unknown key 'bogus'";
+  EXPECT_NE(err.str().find(where), std::string::npos) << err.str();
   // mDBC without ghost offsets in the particle file
   write_run_conf(dir, c);
   write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, 0, 0);

@@ -60,6 +60,7 @@ absorption_strip = 0
 absorption_tau = 0
 probes_file = none
 probe_dt = 0
+wall_guard = 0.1
 )";
 
 std::string error_of(const std::string& text) {
@@ -99,13 +100,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:51:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:52:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:51:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:52:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -129,7 +130,7 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:51:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:52:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {
@@ -182,6 +183,7 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   c.outlet_absorption = true;
   c.absorption_strip = 0.1;
   c.visc_boundary_factor = 0.25;
+  c.wall_guard = 0.3;
   const RunConfig r = parse_run_config(format_run_config(c), "formatted");
   EXPECT_EQ(format_run_config(r), format_run_config(c));
   EXPECT_TRUE(r.open_boundaries && r.damping && r.outlet_absorption && !r.inlet_absorption);
@@ -189,6 +191,7 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   EXPECT_TRUE(r.current_file.empty());
   EXPECT_TRUE(r.damping_z && !r.damping_x);
   EXPECT_DOUBLE_EQ(r.visc_boundary_factor, 0.25);
+  EXPECT_DOUBLE_EQ(r.wall_guard, 0.3);
   EXPECT_DOUBLE_EQ(r.h, c.h);
   EXPECT_EQ(r.output_fields, c.output_fields);
 }

@@ -66,6 +66,7 @@ class PhysicsConfig:
     cfl: float = 0.2  # CFL number (paper section 2.1)
     boundary: BoundaryKind = "mdbc"  # modified dynamic boundary condition (paper section 2.2)
     mdbc_det_min: float = 1e-3  # below this determinant mDBC falls back to Shepard (first order above)
+    wall_guard: float = 0.1  # kappa: push-back K = kappa c0^2/dp^2 on fluid inside an mDBC wall (0: off)
 
 
 @dataclass(frozen=True)

@@ -113,6 +113,8 @@ def _check_constants_physics(case: ParsedCase) -> None:
     _require(case, "physics.tait_gamma", ph.tait_gamma >= 1, "tait_gamma must be >= 1")
     _require(case, "physics.cfl", 0 < ph.cfl <= 1, "cfl must be in (0, 1]")
     _require(case, "physics.mdbc_det_min", ph.mdbc_det_min >= 0, "mdbc_det_min must be >= 0")
+    _require(case, "physics.wall_guard", 0 <= ph.wall_guard <= 10,
+             "wall_guard must be between 0 (off) and 10")
 
 
 def _dp_text(case: ParsedCase) -> str:

@@ -30,6 +30,7 @@ struct RunConfig {
   double mass_boundary = 0;
   double visc_alpha = 0;
   double visc_boundary_factor = 1.0;  // alpha multiplier for fluid-boundary pairs
+  double wall_guard = 0.1;  // kappa of physics/wall_guard.h (0: off); gencase's default
   DiffusionKind density_diffusion = DiffusionKind::none;
   double delta = 0;
   BoundaryKind boundary = BoundaryKind::dbc;

@@ -29,6 +29,7 @@ struct Physics {
   float rho0;
   float mdbc_det_min;
   float visc_boundary_factor;  // multiplies Pi_ab for fluid-boundary pairs (0: free slip)
+  float wall_guard;            // K = kappa c0^2 / dp^2 of wall_guard.h (0: off)
 };
 
 template <class Eos, class Ddt, BoundaryKind BK>
@@ -46,6 +47,7 @@ Physics<Eos, Ddt, BK> make_physics(const RunConfig& c, const Eos& eos, const Ddt
   p.rho0 = static_cast<float>(c.rho0);
   p.mdbc_det_min = static_cast<float>(c.mdbc_det_min);
   p.visc_boundary_factor = static_cast<float>(c.visc_boundary_factor);
+  p.wall_guard = static_cast<float>(c.wall_guard * c.c0 * c.c0 / (c.dp * c.dp));
   return p;
 }
 

@@ -1,0 +1,56 @@
+// Wall guard: a penalty that pushes a fluid particle back out of an mDBC wall it has entered.
+// Not in the paper (docs/stability.md, "The wall guard").
+//
+// Why: mDBC gives a boundary particle the density extrapolated from its ghost node, mirrored into
+// the fluid (physics/mdbc.h). A fluid particle that has got past the wall surface is invisible to
+// those extrapolations; deeper in the wall the boundary particles sit at rho0 (P = 0, no fluid at
+// their ghost nodes), so nothing pushes it back, it falls through the bed and leaves the domain.
+// Seen next to the inlet when fluid is squeezed against the bed by the (kinematic) buffer.
+//
+// The wall surface as boundary particle b sees it is the plane half-way to its ghost node:
+//   n_b = g_b / |g_b|,   s_ab = (r_a - r_b) . n_b - |g_b| / 2   (s < 0: a is inside the wall).
+// With b the nearest boundary neighbour of fluid particle a (the first layer on a flat wall,
+// exact at any depth inside it; at a corner the corner particle's diagonal ghost gives a chamfer),
+// a critically damped spring along n_b while a is inside (s < 0):
+//   a_guard = -(K s + 2 sqrt(K) v_a . n_b) n_b,   K = kappa c0^2 / dp^2   (walls are at rest),
+// nothing outside (s >= 0: every particle of a healthy flow; the first fluid layer sits dp/2
+// above the surface). K is the stiffness of the pressure response to a compression of order
+// -s/dp. A particle reaching the surface at speed v stops within ~v dp / (sqrt(kappa) c0)
+// (0.01 dp at 1 m/s for c0 = 110 m/s, kappa = 0.1) and comes back out without a kick (critical
+// damping); the spring's time 1 / sqrt(K) = dp / (sqrt(kappa) c0) is ~7 steps at CFL 0.2
+// (sqrt(K) dt = 0.13), so the explicit update is stable and the time step is left alone.
+#pragma once
+
+#include <cmath>
+
+#include "core/types.h"
+
+namespace wcf {
+
+// Signed distance of a fluid particle at offset (dx, dz) = r_a - r_b from the wall surface of
+// boundary particle b with ghost offset (gx, gz) (> 0 outside the wall), and the unit normal.
+// False when b has no ghost node (DBC).
+WCF_HD inline bool wall_surface_distance(float dx, float dz, float gx, float gz, float& s,
+                                         float& nx, float& nz) {
+  const float g2 = gx * gx + gz * gz;
+  if (!(g2 > 0.f)) return false;
+  const float gl = sqrtf(g2);
+  nx = gx / gl;
+  nz = gz / gl;
+  s = dx * nx + dz * nz - 0.5f * gl;
+  return true;
+}
+
+// Adds the guard's acceleration on a fluid particle with velocity (vx, vz) at offset (dx, dz)
+// from its nearest boundary neighbour b (ghost offset (gx, gz)) to (ax, az); k = K above.
+// No-op when the particle is outside the wall, when k = 0 or when b has no ghost node.
+WCF_HD inline void wall_guard_accel(float dx, float dz, float gx, float gz, float vx, float vz,
+                                    float k, float& ax, float& az) {
+  float s = 0.f, nx = 0.f, nz = 0.f;
+  if (!(k > 0.f) || !wall_surface_distance(dx, dz, gx, gz, s, nx, nz) || s >= 0.f) return;
+  const float an = -(k * s + 2.f * sqrtf(k) * (vx * nx + vz * nz));
+  ax += an * nx;
+  az += an * nz;
+}
+
+}  // namespace wcf
