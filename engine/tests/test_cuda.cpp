@@ -8,6 +8,7 @@
 
 #include "backend/cpu/solver_cpu.h"
 #include "backend/cuda/solver_cuda.h"
+#include "physics/wall_guard.h"
 #include "test_util.h"
 
 using namespace wcf;
@@ -52,9 +53,9 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
   }
 }
 
-// The wall guard on the device (the row-split gather applies it once, from the nearest boundary
-// neighbour of its three rows): fluid particles put inside the bed and the side wall of a still
-// tank get the CPU's accelerations, and the guard's part is K (-s) n as on the CPU.
+// The wall guard on the device: fluid particles put inside the bed and the side wall of a still
+// tank get the CPU's accelerations, and the guard's part (kappa 0.1 minus kappa 0) is the sum of
+// wall_guard_accel over the boundary particles within the guard radius (1 to 4 of them here).
 TEST(Cuda, WallGuardMatchesCpu) {
   if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
   test::TankGeometry g;
@@ -63,28 +64,21 @@ TEST(Cuda, WallGuardMatchesCpu) {
   RunConfig c = test::tank_config(g);
   ParticleSet ps = test::still_water_tank(c, g);
   // bottom-row particles at x = 0.11, 0.21, 0.31 m into the bed; the one at x = 0.01 into the wall
-  struct Intruder {
-    double x, z;
-    float vx, vz;
-  };
-  const Intruder put[] = {{0.11, -0.3 * g.dp, 0.f, -0.5f}, {0.20, -1.0 * g.dp, 0.2f, 0.f},
-                          {0.31, -0.05 * g.dp, 0.f, -1.f}, {-0.4 * g.dp, 0.09, -0.3f, 0.f}};
-  std::vector<std::uint32_t> ids;
-  int k = 0;
-  for (std::size_t i = 0; i < ps.size() && k < 4; ++i) {
-    if (ps.type[i] != kFluid || ps.z[i] > g.dp) continue;
-    const double xs[] = {0.11, 0.21, 0.31, 0.01};
-    for (int q = 0; q < 4; ++q)
-      if (std::fabs(ps.x[i] - xs[q]) < 1e-9) {
-        ps.x[i] = put[q].x;
-        ps.z[i] = put[q].z;
-        ps.vx[i] = put[q].vx;
-        ps.vz[i] = put[q].vz;
-        ids.push_back(ps.id[i]);
-        ++k;
+  const double from_x[] = {0.11, 0.21, 0.31, 0.01};
+  const double to_x[] = {0.11, 0.20, 0.31, -0.4 * g.dp}, to_z[] = {-0.3 * g.dp, -1.0 * g.dp, -0.05 * g.dp, 0.09};
+  const float to_vx[] = {0.f, 0.2f, 0.f, -0.3f}, to_vz[] = {-0.5f, 0.f, -1.f, 0.f};
+  std::vector<std::uint32_t> moved;
+  for (int q = 0; q < 4; ++q)
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.type[i] == kFluid && ps.z[i] < g.dp && std::fabs(ps.x[i] - from_x[q]) < 1e-9) {
+        ps.x[i] = to_x[q];
+        ps.z[i] = to_z[q];
+        ps.vx[i] = to_vx[q];
+        ps.vz[i] = to_vz[q];
+        moved.push_back(static_cast<std::uint32_t>(i));
+        break;
       }
-  }
-  ASSERT_EQ(ids.size(), 4u);
+  ASSERT_EQ(moved.size(), 4u);
   RunConfig off = c;
   off.wall_guard = 0.0;
   const InteractionFields gpu = cuda::evaluate_forces(c, ps);
@@ -95,22 +89,28 @@ TEST(Cuda, WallGuardMatchesCpu) {
   const ParticleSet& order = cpu_solver->particles();
   std::map<std::uint32_t, std::size_t> cpu_index;
   for (std::size_t i = 0; i < order.size(); ++i) cpu_index[order.id[i]] = i;
-  const double kk = c.wall_guard * c.c0 * c.c0 / (g.dp * g.dp);
-  for (std::uint32_t id : ids) {
-    std::size_t j = 0;
-    while (ps.id[j] != id) ++j;
-    const std::size_t i = cpu_index.at(id);
+  const float k = static_cast<float>(c.wall_guard * c.c0 * c.c0 / (g.dp * g.dp));
+  const double radius = kWallGuardRadius * g.dp;
+  for (std::uint32_t j : moved) {
+    const std::size_t i = cpu_index.at(ps.id[j]);
     const double scale = std::hypot(cpu.ax[i], cpu.az[i]);
-    EXPECT_NEAR(gpu.ax[j], cpu.ax[i], 1e-3 * scale) << "particle " << id;
-    EXPECT_NEAR(gpu.az[j], cpu.az[i], 1e-3 * scale) << "particle " << id;
-    // the guard's part: along the normal of the wall it is in, once (not once per row)
-    const bool in_wall = ps.x[j] < 0;
-    const double s = in_wall ? ps.x[j] : ps.z[j];
-    const double v = in_wall ? ps.vx[j] : ps.vz[j];
-    const double expect = -(kk * s + 2.0 * std::sqrt(kk) * v);
-    const double got = in_wall ? gpu.ax[j] - gpu_off.ax[j] : gpu.az[j] - gpu_off.az[j];
-    EXPECT_NEAR(got, expect, 1e-3 * std::fabs(expect) + 1e-2 * scale) << "particle " << id;
-    std::printf("[cuda] wall guard on particle %u: %.4g (expected %.4g), |a| %.4g\n", id, got,
-                expect, scale);
+    EXPECT_NEAR(gpu.ax[j], cpu.ax[i], 1e-3 * scale) << "particle " << ps.id[j];
+    EXPECT_NEAR(gpu.az[j], cpu.az[i], 1e-3 * scale) << "particle " << ps.id[j];
+    float ex = 0.f, ez = 0.f;
+    int close = 0;
+    for (std::size_t b = 0; b < ps.size(); ++b) {
+      if (ps.type[b] != kBoundary) continue;
+      const float dx = static_cast<float>(ps.x[j] - ps.x[b]), dz = static_cast<float>(ps.z[j] - ps.z[b]);
+      if (std::hypot(dx, dz) >= radius) continue;
+      ++close;
+      wall_guard_accel(dx, dz, ps.gx[b], ps.gz[b], ps.vx[j], ps.vz[j], k, ex, ez);
+    }
+    const double gx = gpu.ax[j] - gpu_off.ax[j], gz = gpu.az[j] - gpu_off.az[j];
+    const double mag = std::hypot(ex, ez);
+    EXPECT_GT(mag, 0.0);
+    EXPECT_NEAR(gx, ex, 1e-3 * mag + 1e-3 * scale) << "particle " << ps.id[j];
+    EXPECT_NEAR(gz, ez, 1e-3 * mag + 1e-3 * scale) << "particle " << ps.id[j];
+    std::printf("[cuda] wall guard on particle %u (%d close boundary particles): (%.4g, %.4g), "
+                "expected (%.4g, %.4g), |a| %.4g\n", ps.id[j], close, gx, gz, ex, ez, scale);
   }
 }

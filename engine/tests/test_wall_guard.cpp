@@ -15,6 +15,28 @@ namespace {
 
 constexpr float kDp = 0.02f;
 
+// The still tank of these tests: 0.4 m x 0.2 m, dp 0.02, c0 = 14 m/s.
+test::TankGeometry small_tank_geometry() {
+  test::TankGeometry g;
+  g.length = 0.4;
+  g.depth = 0.2;
+  return g;
+}
+
+RunConfig small_tank_config() { return test::tank_config(small_tank_geometry()); }
+
+ParticleSet small_tank(const RunConfig& cfg) {
+  return test::still_water_tank(cfg, small_tank_geometry());
+}
+
+// Index of the bottom-row fluid particle at x.
+std::uint32_t bottom_fluid_at(const ParticleSet& ps, double x) {
+  for (std::uint32_t i = 0; i < ps.size(); ++i)
+    if (ps.type[i] == kFluid && std::fabs(ps.x[i] - x) < 1e-9 && ps.z[i] < kDp) return i;
+  ADD_FAILURE() << "no bottom-row fluid particle at x = " << x;
+  return 0;
+}
+
 }  // namespace
 
 TEST(WallGuard, SurfaceDistanceFromAnyLayerOfAFlatBed) {
@@ -55,18 +77,14 @@ TEST(WallGuard, CriticallyDampedSpringInsideNothingOutside) {
   EXPECT_EQ(bz, 0.f);
 }
 
-// interact_fluid applies the guard from the nearest boundary neighbour: the difference between
-// kappa = 0.1 and kappa = 0 on a particle pushed into the bed of a still tank is K (-s) n exactly.
-TEST(WallGuard, InteractionAddsTheGuardOfTheNearestBoundaryParticle) {
-  test::TankGeometry g;
-  g.length = 0.4;
-  g.depth = 0.2;
-  RunConfig cfg = test::tank_config(g);
-  ParticleSet ps = test::still_water_tank(cfg, g);
-  std::uint32_t a = 0;  // the bottom-row fluid particle at x = 0.21 m, moved to z = -0.3 dp
-  for (std::uint32_t i = 0; i < ps.size(); ++i)
-    if (ps.type[i] == kFluid && std::fabs(ps.x[i] - 0.21) < 1e-9 && ps.z[i] < g.dp) a = i;
-  ps.z[a] = -0.3 * g.dp;
+// interact_fluid applies the guard of the boundary neighbours within the guard radius: on a
+// particle pushed 0.3 dp into the bed of a still tank straight above a boundary column (one
+// boundary particle within 0.75 dp) the difference between kappa = 0.1 and 0 is K (-s) n exactly.
+TEST(WallGuard, InteractionAddsTheGuardOfCloseBoundaryParticles) {
+  const RunConfig cfg = small_tank_config();
+  ParticleSet ps = small_tank(cfg);
+  const std::uint32_t a = bottom_fluid_at(ps, 0.21);  // moved to z = -0.3 dp
+  ps.z[a] = -0.3 * kDp;
   ps.vz[a] = 0.f;
   auto on = test::PhysicsFixture(cfg, test::physics_of(cfg, EosMorris::make(1000, cfg.c0, 9.81),
                                                        NoDensityDiffusion{}), ps);
@@ -75,9 +93,9 @@ TEST(WallGuard, InteractionAddsTheGuardOfTheNearestBoundaryParticle) {
   auto off = test::PhysicsFixture(
       off_cfg, test::physics_of(off_cfg, EosMorris::make(1000, cfg.c0, 9.81), NoDensityDiffusion{}), ps);
   const InteractionResult r_on = on.fluid(a), r_off = off.fluid(a);
-  const double k = 0.1 * cfg.c0 * cfg.c0 / (g.dp * g.dp);
-  EXPECT_NEAR(r_on.az - r_off.az, k * 0.3 * g.dp, 1e-4 * k * g.dp);
-  EXPECT_NEAR(r_on.ax - r_off.ax, 0.0, 1e-6 * k * g.dp);
+  const double k = 0.1 * cfg.c0 * cfg.c0 / (kDp * kDp);
+  EXPECT_NEAR(r_on.az - r_off.az, k * 0.3 * kDp, 1e-4 * k * kDp);
+  EXPECT_NEAR(r_on.ax - r_off.ax, 0.0, 1e-6 * k * kDp);
   // a particle in the fluid feels no guard at all
   const std::uint32_t b = a + 1;
   EXPECT_EQ(on.fluid(b).az, off.fluid(b).az);
@@ -87,7 +105,7 @@ TEST(WallGuard, InteractionAddsTheGuardOfTheNearestBoundaryParticle) {
 // starting at the bed surface between two boundary columns. Without the guard (kappa = 0) it goes
 // in: at 1 m/s it is 0.66 dp below the surface after 0.1 s, at 2 m/s it reaches 4 dp and the run
 // stops (density out of range), the failure the guard prevents; with the guard it is back above
-// the surface after 0.1 s and the run goes on (measured: +0.006 and +0.005 m).
+// the surface after 0.1 s and the run goes on.
 namespace {
 
 struct Intrusion {
@@ -97,15 +115,10 @@ struct Intrusion {
 };
 
 Intrusion drive_into_bed(double kappa, float vz0) {
-  test::TankGeometry g;
-  g.length = 0.4;
-  g.depth = 0.2;
-  RunConfig cfg = test::tank_config(g);
+  RunConfig cfg = small_tank_config();
   cfg.wall_guard = kappa;
-  ParticleSet ps = test::still_water_tank(cfg, g);
-  std::uint32_t a = 0;
-  for (std::uint32_t i = 0; i < ps.size(); ++i)
-    if (ps.type[i] == kFluid && std::fabs(ps.x[i] - 0.21) < 1e-9 && ps.z[i] < g.dp) a = i;
+  ParticleSet ps = small_tank(cfg);
+  const std::uint32_t a = bottom_fluid_at(ps, 0.21);
   ps.x[a] = 0.20;  // between two boundary columns, at the bed surface
   ps.z[a] = 0.0;
   ps.vz[a] = vz0;

@@ -1,4 +1,4 @@
-"""Command line ``postproc``: one subcommand per product (vtk, gauges, plot, info)."""
+"""Command line ``postproc``: one subcommand per product (vtk, gauges, plot, compare, residual, figures, info)."""
 
 from __future__ import annotations
 
@@ -230,6 +230,29 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_residual(args: argparse.Namespace) -> int:
+    from .compare import case_document, measured_region
+    from .reference import load_reference
+    from .residual import grid_points, residual_field, residual_summary
+
+    case_dir = Path(args.case_dir)
+    _case_snapshots(case_dir)
+    params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
+    ref = load_reference(case_dir)
+    start, end = measured_region(case_document(case_dir))
+    x0 = args.x0 if args.x0 is not None else start + 2 * params.h
+    x1 = args.x1 if args.x1 is not None else end
+    pts = grid_points(x0, x1, args.dx, params.dp, ref.depth, args.dz)
+    df = residual_field(case_dir, ref, params, args.times, pts)
+    out = Path(args.out) if args.out else case_dir / "compare" / "residual.csv"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _write_csv(df, out)
+    summary = residual_summary(df)
+    print(summary.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    print(f"wrote {out}")
+    return 0
+
+
 def cmd_figures(args: argparse.Namespace) -> int:
     from .figures import make_figures
 
@@ -321,6 +344,26 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"surface-gauge threshold fraction (default {CALIBRATED_FRACTION}, calibrated on "
                         "the engine's still water; 0.5 for a perfect particle lattice)")
     c.set_defaults(func=cmd_compare)
+
+    r = sub.add_parser("residual", help="SPH minus theory velocity on a grid at chosen times -> CSV",
+                       description="The residual velocity field of a wave or current case: u and w "
+                                   "measured as the velocity gauges measure them, minus the case's "
+                                   "theory, on a grid over the flume at the snapshots nearest the "
+                                   "given times (points at least h below the theoretical surface). "
+                                   "Writes time,x,z,u,u_theory,w,w_theory,du,dw rows to OUT (default "
+                                   "CASE_DIR/compare/residual.csv) and prints rms and largest |du|, "
+                                   "|dw| per time. Shows what a profile RMSE hides: spurious waves, "
+                                   "level errors, circulation cells (docs/postproc.md).")
+    r.add_argument("case_dir", metavar="CASE_DIR")
+    r.add_argument("--times", type=float, nargs="+", required=True, metavar="T",
+                   help="instants [s] (the nearest snapshot of each)")
+    r.add_argument("--dx", type=float, default=0.5, help="grid spacing along the flume [m] (default 0.5)")
+    r.add_argument("--dz", type=float, default=0.1, help="grid spacing in height [m] (default 0.1)")
+    r.add_argument("--x0", type=float, help="first x [m] (default the inlet interface + 2h)")
+    r.add_argument("--x1", type=float, help="last x [m] (default the start of the damping zone, or the "
+                                             "flume's end)")
+    r.add_argument("--out", metavar="FILE.csv", help="output CSV (default CASE_DIR/compare/residual.csv)")
+    r.set_defaults(func=cmd_residual)
 
     f = sub.add_parser("figures", help="the paper's Figs. 8-10 and 13-23 from compare CSVs -> PNG",
                        description="Draw every paper figure (Figs. 8-10, 13-23) whose data exist under "

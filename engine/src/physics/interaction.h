@@ -34,24 +34,22 @@ struct InteractionResult {
   float drho = 0.f;          // drho/dt (Eq. 9)
   float mu_max = 0.f;        // max_b |mu_ab| (for the time step)
   std::uint32_t pairs = 0;   // neighbours within 2h
-  // nearest boundary neighbour under mDBC (the wall guard's; near_b = a: none within 2h)
-  float near_r2 = 0.f;
-  std::uint32_t near_b = 0;
 };
 
-// The gather of interact_fluid (below) without the wall guard: the pair sums and, under mDBC,
-// the nearest boundary neighbour. The CUDA row-split gather adds three of these (one per row
-// of the cell stencil) and applies the guard once, from the nearest of the three.
+// Fluid-like particle a (types 0, 2, 3): momentum Eq. (5) with Eq. (6), continuity Eq. (9)
+// with density diffusion Eq. (10) between fluid-like particles only. Boundary neighbours
+// contribute pressure, viscosity (v_b = 0) and the continuity term; under mDBC, boundary
+// neighbours closer than the guard radius also the wall guard (wall_guard.h), which pushes a
+// particle that has got inside a wall back out. (The buffer particles' accelerations are not
+// used: their motion is imposed.)
 template <class Phys>
-WCF_HD inline InteractionResult interact_fluid_sums(std::uint32_t a, const ParticleView& P,
-                                                    const CellGridView& G, const Phys& ph) {
+WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleView& P,
+                                               const CellGridView& G, const Phys& ph) {
   const double xa = P.x[a], za = P.z[a];
   const float vxa = P.vx[a], vza = P.vz[a], rhoa = P.rho[a], pa = P.p[a], ca = P.c[a];
   const float support2 = ph.kernel.support2;
   float ax = 0.f, az = 0.f, dcont = 0.f, ddiff = 0.f, mu_max = 0.f;
   std::uint32_t pairs = 0;
-  float near_r2 = support2;  // nearest boundary neighbour (the wall guard's)
-  std::uint32_t near_b = a;
   G.for_each_candidate(xa, za, [&](std::uint32_t b) {
     if (b == a) return;
     const float dx = static_cast<float>(xa - P.x[b]);
@@ -60,10 +58,6 @@ WCF_HD inline InteractionResult interact_fluid_sums(std::uint32_t a, const Parti
     if (r2 >= support2) return;
     ++pairs;
     const std::uint8_t tb = P.type[b];
-    if (Phys::boundary == BoundaryKind::mdbc && tb == kBoundary && r2 < near_r2) {
-      near_r2 = r2;
-      near_b = b;
-    }
     const float f = ph.kernel.grad_factor(sqrtf(r2));
     const float mb = ph.mass[tb];
     const float rhob = P.rho[b];
@@ -79,6 +73,8 @@ WCF_HD inline InteractionResult interact_fluid_sums(std::uint32_t a, const Parti
     const float volb = mb / rhob;
     dcont += continuity_pair(volb, vr, f);
     if (is_fluid_like(tb)) ddiff += ph.ddt.term(ph.eos, ca, rhoa, rhob, dz, volb, f);
+    if (Phys::boundary == BoundaryKind::mdbc && tb == kBoundary && r2 < ph.wall_guard_r2)
+      wall_guard_accel(dx, dz, P.gx[b], P.gz[b], vxa, vza, ph.wall_guard, ax, az);  // rare
   });
   InteractionResult r;
   r.ax = ax;
@@ -86,31 +82,6 @@ WCF_HD inline InteractionResult interact_fluid_sums(std::uint32_t a, const Parti
   r.drho = rhoa * dcont + ddiff;
   r.mu_max = mu_max;
   r.pairs = pairs;
-  r.near_r2 = near_r2;
-  r.near_b = near_b;
-  return r;
-}
-
-// The wall guard (wall_guard.h) on fluid particle a from the nearest boundary neighbour found
-// by the gather (mDBC only; buffer particles are imposed, walls have no guard).
-template <class Phys>
-WCF_HD inline void apply_wall_guard(std::uint32_t a, const ParticleView& P, const Phys& ph,
-                                    InteractionResult& r) {
-  if (Phys::boundary != BoundaryKind::mdbc || r.near_b == a || P.type[a] != kFluid) return;
-  const std::uint32_t b = r.near_b;
-  wall_guard_accel(static_cast<float>(P.x[a] - P.x[b]), static_cast<float>(P.z[a] - P.z[b]),
-                   P.gx[b], P.gz[b], P.vx[a], P.vz[a], ph.wall_guard, r.ax, r.az);
-}
-
-// Fluid-like particle a (types 0, 2, 3): momentum Eq. (5) with Eq. (6), continuity Eq. (9)
-// with density diffusion Eq. (10) between fluid-like particles only. Boundary neighbours
-// contribute pressure, viscosity (v_b = 0) and the continuity term; with mDBC, a fluid particle
-// that has entered a wall is pushed back out by the wall guard (wall_guard.h).
-template <class Phys>
-WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleView& P,
-                                               const CellGridView& G, const Phys& ph) {
-  InteractionResult r = interact_fluid_sums(a, P, G, ph);
-  apply_wall_guard(a, P, ph, r);
   return r;
 }
 

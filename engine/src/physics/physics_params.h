@@ -3,6 +3,7 @@
 // (e.g. density diffusion = none) compiles to nothing in the interaction loop.
 #pragma once
 
+#include <cmath>
 #include <type_traits>
 
 #include "core/run_config.h"
@@ -11,6 +12,7 @@
 #include "physics/eos.h"
 #include "physics/kernel_wendland.h"
 #include "physics/viscosity.h"
+#include "physics/wall_guard.h"
 
 namespace wcf {
 
@@ -30,6 +32,7 @@ struct Physics {
   float mdbc_det_min;
   float visc_boundary_factor;  // multiplies Pi_ab for fluid-boundary pairs (0: free slip)
   float wall_guard;            // K = kappa c0^2 / dp^2 of wall_guard.h (0: off)
+  float wall_guard_r2;         // (0.75 dp)^2: the guard's radius squared (0 when off)
 };
 
 template <class Eos, class Ddt, BoundaryKind BK>
@@ -48,6 +51,7 @@ Physics<Eos, Ddt, BK> make_physics(const RunConfig& c, const Eos& eos, const Ddt
   p.mdbc_det_min = static_cast<float>(c.mdbc_det_min);
   p.visc_boundary_factor = static_cast<float>(c.visc_boundary_factor);
   p.wall_guard = static_cast<float>(c.wall_guard * c.c0 * c.c0 / (c.dp * c.dp));
+  p.wall_guard_r2 = c.wall_guard > 0 ? static_cast<float>(std::pow(kWallGuardRadius * c.dp, 2)) : 0.f;
   return p;
 }
 

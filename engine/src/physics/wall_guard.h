@@ -8,17 +8,21 @@
 // Seen next to the inlet when fluid is squeezed against the bed by the (kinematic) buffer.
 //
 // The wall surface as boundary particle b sees it is the plane half-way to its ghost node:
-//   n_b = g_b / |g_b|,   s_ab = (r_a - r_b) . n_b - |g_b| / 2   (s < 0: a is inside the wall).
-// With b the nearest boundary neighbour of fluid particle a (the first layer on a flat wall,
-// exact at any depth inside it; at a corner the corner particle's diagonal ghost gives a chamfer),
-// a critically damped spring along n_b while a is inside (s < 0):
-//   a_guard = -(K s + 2 sqrt(K) v_a . n_b) n_b,   K = kappa c0^2 / dp^2   (walls are at rest),
-// nothing outside (s >= 0: every particle of a healthy flow; the first fluid layer sits dp/2
-// above the surface). K is the stiffness of the pressure response to a compression of order
-// -s/dp. A particle reaching the surface at speed v stops within ~v dp / (sqrt(kappa) c0)
+//   n_b = g_b / |g_b|,   s_ab = (r_a - r_b) . n_b - |g_b| / 2   (s < 0: a is inside the wall);
+// on a flat wall every boundary particle gives the same s (at a corner the corner particle's
+// diagonal ghost gives a chamfer). Each boundary neighbour b closer than 0.75 dp (the guard
+// radius) with s_ab < 0 adds a critically damped spring along n_b:
+//   a_guard = -(K s_ab + 2 sqrt(K) v_a . n_b) n_b,   K = kappa c0^2 / dp^2   (walls are at rest).
+// A particle inside a wall always has such a neighbour (no point of the boundary lattice, of
+// spacing dp, is farther than dp / sqrt(2) from a site): 1 or 2 just below the surface, up to 4
+// deeper. A particle of a healthy flow has none with s < 0 (the first fluid layer sits dp/2 above
+// the surface, dp from the first boundary layer), so the guard costs one comparison per pair
+// and changes nothing there. K is the stiffness of the pressure response to a compression of
+// order -s/dp. A particle reaching the surface at speed v stops within ~v dp / (sqrt(kappa) c0)
 // (0.01 dp at 1 m/s for c0 = 110 m/s, kappa = 0.1) and comes back out without a kick (critical
 // damping); the spring's time 1 / sqrt(K) = dp / (sqrt(kappa) c0) is ~7 steps at CFL 0.2
-// (sqrt(K) dt = 0.13), so the explicit update is stable and the time step is left alone.
+// (sqrt(K) dt = 0.13; with 4 contributors the damping term is 4 x 2 sqrt(K) dt = 1.1 < 2), so the
+// explicit update is stable and the time step is left alone.
 #pragma once
 
 #include <cmath>
@@ -26,6 +30,9 @@
 #include "core/types.h"
 
 namespace wcf {
+
+// The guard radius in units of dp (see above).
+constexpr double kWallGuardRadius = 0.75;
 
 // Signed distance of a fluid particle at offset (dx, dz) = r_a - r_b from the wall surface of
 // boundary particle b with ghost offset (gx, gz) (> 0 outside the wall), and the unit normal.
@@ -42,7 +49,7 @@ WCF_HD inline bool wall_surface_distance(float dx, float dz, float gx, float gz,
 }
 
 // Adds the guard's acceleration on a fluid particle with velocity (vx, vz) at offset (dx, dz)
-// from its nearest boundary neighbour b (ghost offset (gx, gz)) to (ax, az); k = K above.
+// from a boundary neighbour b (ghost offset (gx, gz)) to (ax, az); k = K above.
 // No-op when the particle is outside the wall, when k = 0 or when b has no ghost node.
 WCF_HD inline void wall_guard_accel(float dx, float dz, float gx, float gz, float vx, float vz,
                                     float k, float& ax, float& az) {

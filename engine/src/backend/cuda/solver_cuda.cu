@@ -545,11 +545,9 @@ __global__ void __launch_bounds__(128) interaction_kernel(std::uint32_t n, Parti
 
 // Row-split gather: a block of 3 kPB threads handles kPB particles; thread group r = 0, 1, 2
 // gathers row cz - 1 + r of the particle's 3x3 cell stencil, through a one-row view of the grid
-// (ncz = 1, cell_start moved to that row), with the very same interact_fluid_sums /
+// (ncz = 1, cell_start moved to that row), with the very same interact_fluid /
 // interact_boundary_dbc (gravity left out of the partial sums and added once). The three
-// partial sums are added in shared memory, rows in the CPU gather's order, and the wall guard
-// is applied once from the nearest boundary neighbour of the three rows (the first strict
-// minimum, as the CPU's single gather finds it). Three times the threads of the plain gather: for
+// partial sums are added in shared memory. Three times the threads of the plain gather: for
 // sizes that do not fill the GPU with one thread per particle.
 __device__ inline CellGridView one_row(const CellGridView& G, int row) {
   CellGridView g = G;
@@ -569,13 +567,9 @@ __global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_
   const std::uint32_t n = n_cap < ctl->n_act ? n_cap : ctl->n_act;
   __shared__ float s_ax[3][kPB], s_az[3][kPB], s_dr[3][kPB], s_mu[3][kPB];
   __shared__ std::uint32_t s_pairs[3][kPB];
-  __shared__ float s_nr2[3][kPB];
-  __shared__ std::uint32_t s_nb[3][kPB];
   const int r = threadIdx.x / kPB, l = threadIdx.x % kPB;
   const std::uint32_t a = blockIdx.x * kPB + l;
   InteractionResult res;
-  res.near_b = a;  // no boundary neighbour in this row (yet)
-  res.near_r2 = ph.kernel.support2;
   const bool imposed = a < n && obc && P.type[a] != kFluid && P.type[a] != kBoundary;
   if (a < n && !imposed) {
     int cx, cz;
@@ -588,12 +582,10 @@ __global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_
       if (P.type[a] == kBoundary) {
         if constexpr (Phys::boundary == BoundaryKind::dbc) res = interact_boundary_dbc(a, P, g1, ph0);
       } else {
-        res = interact_fluid_sums(a, P, g1, ph0);
+        res = interact_fluid(a, P, g1, ph0);
       }
     }
   }
-  s_nr2[r][l] = res.near_r2;
-  s_nb[r][l] = res.near_b;
   s_ax[r][l] = res.ax;
   s_az[r][l] = res.az;
   s_dr[r][l] = res.drho;
@@ -616,18 +608,8 @@ __global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_
       az[a] = 0.f;
       drho[a] = Phys::boundary == BoundaryKind::dbc ? d : 0.f;
     } else {
-      InteractionResult g;  // the three rows' sums, then the wall guard once
-      g.ax = (s_ax[0][l] + s_ax[1][l]) + s_ax[2][l];
-      g.az = ((s_az[0][l] + s_az[1][l]) + s_az[2][l]) - ph.gravity;
-      g.near_b = a;
-      g.near_r2 = ph.kernel.support2;
-      for (int k = 0; k < 3; ++k)
-        if (s_nb[k][l] != a && s_nr2[k][l] < g.near_r2) {
-          g.near_r2 = s_nr2[k][l];
-          g.near_b = s_nb[k][l];
-        }
-      apply_wall_guard(a, P, ph, g);
-      const float fx = g.ax, fz = g.az;
+      const float fx = (s_ax[0][l] + s_ax[1][l]) + s_ax[2][l];
+      const float fz = ((s_az[0][l] + s_az[1][l]) + s_az[2][l]) - ph.gravity;
       ax[a] = fx;
       az[a] = fz;
       drho[a] = d;
