@@ -3,9 +3,11 @@
 //
 // Why: mDBC gives a boundary particle the density extrapolated from its ghost node, mirrored into
 // the fluid (physics/mdbc.h). A fluid particle that has got past the wall surface is invisible to
-// those extrapolations; deeper in the wall the boundary particles sit at rho0 (P = 0, no fluid at
-// their ghost nodes), so nothing pushes it back, it falls through the bed and leaves the domain.
-// Seen next to the inlet when fluid is squeezed against the bed by the (kinematic) buffer.
+// those extrapolations: what pushes it back is only the (near hydrostatic) pressure of the
+// boundary particles around it, which, in a still tank, returns one that rests 1 dp inside but
+// not one that arrives at 1 m/s (engine/tests/test_wall_guard.cpp); it goes on through the bed
+// and leaves the domain. Seen next to the inlet when fluid is squeezed against the bed by the
+// (kinematic) buffer.
 //
 // The wall surface as boundary particle b sees it is the plane half-way to its ghost node:
 //   n_b = g_b / |g_b|,   s_ab = (r_a - r_b) . n_b - |g_b| / 2   (s < 0: a is inside the wall);
