@@ -141,14 +141,13 @@ Intrusion drive_into_bed(double kappa, float vz0) {
 }  // namespace
 
 TEST(WallGuard, FluidDrivenIntoTheBedComesBackOut) {
-  const double dp = 0.02;
   for (float v : {-1.f, -2.f}) {
     const Intrusion on = drive_into_bed(0.1, v), off = drive_into_bed(0.0, v);
     EXPECT_FALSE(on.failed) << "v = " << v;
     EXPECT_GT(on.victim_z, 0.0) << "v = " << v << ": with the guard it is back above the surface";
-    EXPECT_GT(on.zmin, -0.1 * dp) << "v = " << v << ": no fluid left inside the bed";
+    EXPECT_GT(on.zmin, -0.1 * kDp) << "v = " << v << ": no fluid left inside the bed";
     // without it the particle is inside the bed (else this test would show nothing)
-    EXPECT_LT(off.victim_z, -0.3 * dp) << "v = " << v;
+    EXPECT_LT(off.victim_z, -0.3 * kDp) << "v = " << v;
+    if (v < -1.5f) EXPECT_TRUE(off.failed) << "at 2 m/s the unguarded run fails";
   }
-  EXPECT_TRUE(drive_into_bed(0.0, -2.f).failed) << "at 2 m/s the unguarded run fails";
 }
