@@ -166,6 +166,7 @@ def soak_table(case_dir: Path, rss: Sequence[tuple[float, float, float]]) -> pd.
         "wall_s": log["wall_s"],
     })
     table["mean_level"] = [levels.get(int(k), math.nan) for k in log["step"]]
+    rss = [r for r in rss if math.isfinite(r[1])]
     if rss:
         rt = np.array([r[0] for r in rss])
         rm = np.array([r[1] for r in rss])
@@ -194,9 +195,10 @@ def summarise(name: str, table: pd.DataFrame, rss: Sequence[tuple[float, float, 
     n = len(st)
     early = st[max(1, n // 10): max(2, n // 5)]
     late = st[-max(1, n // 10):]
-    if rss:
-        rm = np.array([r[1] for r in rss])
-        rss_early, rss_end = float(rm[len(rm) // 10]), float(rm[-1])
+    # a sample taken while the process exits has no VmRSS line (nan): use the finite ones
+    rm = np.array([r[1] for r in rss if math.isfinite(r[1])])
+    if rm.size:
+        rss_early, rss_end = float(rm[rm.size // 10]), float(rm[-1])
     else:
         rss_early = rss_end = math.nan
     return SoakSummary(
@@ -210,7 +212,7 @@ def summarise(name: str, table: pd.DataFrame, rss: Sequence[tuple[float, float, 
         n_buffer_min=int(table["n_buffer"].min()), n_buffer_max=int(table["n_buffer"].max()),
         n_inactive_max=int(table["n_inactive"].max()),
         rss_mb_early=rss_early, rss_mb_end=rss_end,
-        rss_growth=(rss_end - rss_early) / rss_early if rss else math.nan,
+        rss_growth=(rss_end - rss_early) / rss_early if rm.size else math.nan,
         step_time_growth=float(np.nanmean(late) / np.nanmean(early)) if n >= 5 else math.nan,
     )
 

@@ -65,3 +65,17 @@ def test_memory_does_not_grow(result) -> None:
     _, row = result
     assert row["rss_mb_early"] > 0
     assert row["rss_growth"] < 0.05, row
+
+
+def test_memory_figures_skip_the_sample_taken_while_the_engine_exits() -> None:
+    """The last /proc sample of an exiting process has no VmRSS line (nan): the summary uses the
+    last finite sample (the GPU soak of 2026-12-13 printed 'RSS end nan' before this)."""
+    table = pd.DataFrame({"time": [0.0, 1.0, 2.0, 3.0], "volume": [1.0] * 4,
+                          "mean_level": [0.0] * 4, "n_fluid": [10] * 4, "n_buffer": [4] * 4,
+                          "n_inactive": [0] * 4, "step_time_s": [1e-3] * 4,
+                          "cpu_per_step_s": [1e-3] * 4})
+    rss = [(0.1 * i, 100.0 + 0.1 * i, 0.01 * i) for i in range(20)] + [(2.1, float("nan"), 0.2)]
+    s = soak.summarise("x", table, rss, dp=0.1, backend="cpu", wall=2.1, rc=0)
+    assert s.rss_mb_end == pytest.approx(101.9)
+    assert s.rss_mb_early == pytest.approx(100.2)
+    assert 0 < s.rss_growth < 0.02
