@@ -10,7 +10,9 @@
   <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
   <geometry kind="flume" length="11" depth="1.5" height="3"/>
   <current kind="power" surface_velocity="-0.09" exponent="0.3333333333333333"/>
-  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- inlet_model auto: the theory at every buffer row for the power law (a 3-height parabola misses
+       it by 9.3 %, docs/theory.md) -->
+  <open_boundary buffer_layers="8" inlet_model="auto" inlet_sections="3"/>
   <run t_end="32" dt_out="0.05"/>
   <!-- mid-domain gauges; velocity at z/d = -1/3 (engine z = 1 m) -->
   <gauges>

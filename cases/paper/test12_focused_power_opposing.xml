@@ -11,7 +11,9 @@
   <geometry kind="flume" length="22" depth="1.5" height="3"/>
   <waves kind="focused" spectrum="jonswap" gamma="3.3" focus_amplitude="0.05" tp="3" x_focus="5.5" t_focus="16"/>
   <current kind="power" surface_velocity="-0.09" exponent="0.3333333333333333"/>
-  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- inlet_model auto: the theory at every buffer row for the power law (a 3-height parabola misses
+       it by 9.3 %, docs/theory.md) -->
+  <open_boundary buffer_layers="8" inlet_model="auto" inlet_sections="3"/>
   <!-- paper section 3.3: vertical only, beta 300 (Stokes drift / current) -->
   <damping x0="11" x1="22" beta="300" components="z"/>
   <run t_end="32" dt_out="0.05"/>

@@ -83,6 +83,7 @@ def case_json(case: ParsedCase, res: Resolved, ps: ParticleSet, extra_files: lis
             "domain": {"xmin": xmin, "xmax": xmax, "zmin": zmin, "zmax": zmax},
             "rho_min": res.rho_min,
             "rho_max": res.rho_max,
+            "inlet_model": res.inlet_model,
             "particles": {
                 "total": ps.n,
                 "fluid": ps.count(0),
@@ -136,7 +137,7 @@ def write_sea_files(res: Resolved, outdir: Path, case: ParsedCase | None = None)
             outdir,
             field,
             x_sections=inlet.inlet_section_centres(ob.buffer_layers, dp, ob.inlet_sections),
-            heights=inlet.model_heights(ob.inlet_model, ob.inlet_heights, res.still_water_level, dp),
+            heights=inlet.model_heights(res.inlet_model, ob.inlet_heights, res.still_water_level, dp),
             t_end=cfg.run.t_end,
         )
     except ValueError as e:  # theory errors (dispersion, blocking, spectrum, inlet) are ValueErrors

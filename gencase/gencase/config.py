@@ -22,7 +22,7 @@ BoundaryKind = Literal["mdbc", "dbc"]
 GeometryKind = Literal["tank", "flume", "dambreak"]
 DampingComponents = Literal["xz", "z", "x"]
 Absorption = Literal["auto", "flather", "none"]
-InletModel = Literal["heights", "exact"]
+InletModel = Literal["auto", "heights", "exact"]
 GaugeKind = Literal["eta", "velocity"]
 
 #: Field names of the particle format (docs/formats.md section 1); valid entries of run.output_fields.
@@ -92,8 +92,10 @@ class OpenBoundaryConfig:
     inlet_heights: int = 3  # heights per inlet section where velocity is imposed (parabolic fit); 1..32
     # "heights": u imposed at inlet_heights heights (1 constant, 3 parabola, >= 4 piecewise linear);
     # "exact": theory at every buffer particle row, approximated by a dense piecewise-linear table
-    # (gencase.inlet.exact_heights: min(32, d/dp) heights on the particle rows); inlet_heights ignored
-    inlet_model: InletModel = "heights"
+    # (gencase.inlet.exact_heights: min(32, d/dp) heights on the particle rows); inlet_heights ignored;
+    # "auto": exact for a current a parabola cannot hold (power law, table), else heights
+    # (gencase.inlet.resolve_model)
+    inlet_model: InletModel = "auto"
     inlet_sections: int = 3  # vertical sections of the inlet buffer (the paper's 3)
     # Absorbing (Flather) open boundaries, docs/engine.md "Absorbing open boundaries". "auto": outlet
     # flather with waves or a current; inlet flather with a current and no waves; else none.

@@ -4,7 +4,8 @@
   x in [-n_layers dp, 0], x = 0 the inlet interface).
 - model_heights(): the heights of an inlet model (open_boundary.inlet_model): "heights" (n heights,
   default_heights' rule) or "exact" (exact_heights(): theory at every buffer particle row, a dense
-  piecewise-linear table of at most MAX_HEIGHTS heights, the engine's limit).
+  piecewise-linear table of at most MAX_HEIGHTS heights, the engine's limit); resolve_model() turns
+  the default "auto" into one of them (exact for power-law and table currents).
 - default_heights(): heights (engine frame, m above the bed) at which u is imposed; the engine fits
   the exact parabola through three of them at every instant (paper Section 3.1, Fig. 6).
 - reconstruct(): that profile-from-heights rule (1: constant, 2: straight line, 3: exact parabola,
@@ -100,6 +101,20 @@ def exact_heights(depth: float, dp: float, max_heights: int = MAX_HEIGHTS) -> li
     if hi - lo < 1e-9 * depth:  # d/dp ~ 1: spread over the open column instead
         lo, hi = depth / (n + 1), depth * n / (n + 1)
     return [float(v) for v in np.linspace(lo, hi, n)]
+
+
+# current kinds whose profile a parabola through three heights cannot hold (docs/theory.md: the
+# power law's parabola error is 9.3 % max / 4.2 % RMS against < 1e-4 for uniform and linear)
+EXACT_FOR_CURRENTS = ("power", "table")
+
+
+def resolve_model(model: str, current_kind: str) -> str:
+    """open_boundary.inlet_model with "auto" resolved: "exact" for a current in EXACT_FOR_CURRENTS,
+    "heights" otherwise (waves alone, uniform and linear currents: the parabola is exact or within
+    0.8 %, docs/theory.md). "heights" and "exact" are returned as given."""
+    if model == "auto":
+        return "exact" if current_kind in EXACT_FOR_CURRENTS else "heights"
+    return model
 
 
 def model_heights(model: str, n_heights: int, depth: float, dp: float) -> list[float]:

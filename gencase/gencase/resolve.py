@@ -12,6 +12,7 @@ from typing import Optional
 
 from gencase import config as C
 from gencase.errors import CaseError
+from gencase.inlet import resolve_model
 from gencase.xmlcase import ParsedCase
 
 REL_TOL = 1e-6  # lengths must be whole multiples of dp within this relative tolerance
@@ -49,6 +50,7 @@ class Resolved:
     inlet_absorption: str = "none"
     absorption_strip: float = 0.0  # [m]
     absorption_tau: float = 0.0  # [s]
+    inlet_model: str = "heights"  # open_boundary.inlet_model with "auto" resolved (inlet.resolve_model)
 
 
 def whole_multiple(value: float, dp: float) -> Optional[int]:
@@ -368,4 +370,5 @@ def resolve(case: ParsedCase) -> Resolved:
         inlet_absorption=inlet_abs,
         absorption_strip=strip,
         absorption_tau=tau,
+        inlet_model=resolve_model(cfg.open_boundary.inlet_model, cfg.current.kind),
     )

@@ -95,7 +95,8 @@ def test_gencase_heights_limit_and_bad_model(tmp_path, write_case, run_cli):
     case = str(write_case(FLUME))
     rc, _, err = run_cli(case, str(tmp_path / "a"), "--set", "open_boundary.inlet_heights=33")
     assert rc != 0 and "between 1 and 32" in err
-    rc, _, err = run_cli(case, str(tmp_path / "b"), "--set", "open_boundary.inlet_heights=5")
+    rc, _, err = run_cli(case, str(tmp_path / "b"), "--set", "open_boundary.inlet_heights=5",
+                         "--set", "open_boundary.inlet_model=heights")
     assert rc == 0, err
     assert read_inlet(tmp_path / "b" / "inlet.dat")[0]["n_heights"] == "5"
     rc, _, err = run_cli(case, str(tmp_path / "c"), "--set", "open_boundary.inlet_model=spline")
@@ -103,3 +104,30 @@ def test_gencase_heights_limit_and_bad_model(tmp_path, write_case, run_cli):
     bad = write_case(FLUME.replace("<run ", '<open_boundary inlet_model="dense"/>\n  <run '), "bad.xml")
     rc, _, err = run_cli(str(bad), str(tmp_path / "d"))
     assert rc != 0 and "inlet_model" in err and "bad.xml" in err
+
+
+def test_auto_model_is_exact_for_power_and_table_currents_only():
+    for kind in ("power", "table"):
+        assert inlet.resolve_model("auto", kind) == "exact"
+    for kind in ("none", "uniform", "linear"):
+        assert inlet.resolve_model("auto", kind) == "heights"
+    assert inlet.resolve_model("heights", "power") == "heights"  # an explicit choice stands
+    assert inlet.resolve_model("exact", "none") == "exact"
+
+
+@pytest.mark.parametrize("current, model, n_heights", [
+    ('<current kind="power" surface_velocity="0.1"/>', "exact", 10),
+    ('<current kind="linear" surface_velocity="0.1"/>', "heights", 3),
+])
+def test_gencase_default_inlet_follows_the_current(tmp_path, write_case, run_cli, current, model,
+                                                   n_heights):
+    import json
+
+    case = MINIMAL.replace('kind="tank"', 'kind="flume"').replace("<run ", current + "\n  <run ")
+    out = tmp_path / model
+    rc, _, err = run_cli(str(write_case(case)), str(out))
+    assert rc == 0, err
+    assert int(read_inlet(out / "inlet.dat")[0]["n_heights"]) == n_heights
+    doc = json.loads((out / "case.json").read_text())
+    assert doc["config"]["open_boundary"]["inlet_model"] == "auto"
+    assert doc["derived"]["inlet_model"] == model
