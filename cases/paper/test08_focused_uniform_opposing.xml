@@ -7,7 +7,10 @@
   <description>Paper test 8: focused uniform opposing.</description>
   <constants g="9.81" rho0="1000" c0="109.6"/>
   <particles dp="0.02"/>
-  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
+  <!-- free-slip bed (visc_boundary_factor 0): the theory's uniform current is inviscid; a no-slip bed
+       drags it to a 44 % deficit at the bed within 8 s (test 4a, dp 0.05; docs/validation.md) -->
+  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"
+           visc_boundary_factor="0"/>
   <geometry kind="flume" length="22" depth="1.5" height="3"/>
   <waves kind="focused" spectrum="jonswap" gamma="3.3" focus_amplitude="0.05" tp="3" x_focus="5.5" t_focus="16"/>
   <current kind="uniform" surface_velocity="-0.10"/>

@@ -6,7 +6,11 @@ dp = 0.02 m and 109.6 m/s, for 6 s, mean over the window 2-6 s (after the spin-u
 ~1 s). Measured at mid-domain, x = 5.5 m, with the first-order corrected velocity gauge.
 
 Tolerances (issue 4):
-- uniform current: the depth-mean u within 5 % of the target;
+- uniform current: the depth-mean u within 5 % of the target; with the cases' free-slip bed the
+  profile within 3 % of U at every height at x = 3, 5.5 and 8 m (issue 6's Fig. 15 criterion;
+  measured 1.2 / 0.7 / 1.4 %), while the same case with a no-slip bed (visc_boundary_factor 1) is
+  off by more than 15 % at mid-domain (measured 33 %: the bed drags the lower layers,
+  docs/validation.md "Uniform current: the bed");
 - linear shear: the mean profile within 5 % of |U_s| at every height 0.05 d .. 0.95 d;
 - particle count steady: the fluid count within 3 % of the initial one at every output
   (about 2 particle layers of the 15);
@@ -57,6 +61,11 @@ def uniform(request, tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
+def uniform_no_slip(tmp_path_factory) -> Path:
+    return run(tmp_path_factory, "test04a_uniform_current_following", "physics.visc_boundary_factor=1")
+
+
+@pytest.fixture(scope="module")
 def sheared(tmp_path_factory) -> Path:
     return run(tmp_path_factory, "test05a_linear_shear_following")
 
@@ -65,6 +74,25 @@ def test_uniform_current_depth_mean_within_5_percent(uniform: Path) -> None:
     prof, us = profile(uniform)
     depth_mean = float(prof["u_mean"].mean())
     assert depth_mean == pytest.approx(us, rel=0.05), prof.to_string()
+
+
+def test_uniform_current_profile_within_3_percent_with_the_free_slip_bed(uniform: Path) -> None:
+    assert json.loads((uniform / "case.json").read_text())["config"]["physics"]["visc_boundary_factor"] == 0
+    params = KernelParams.from_conf(read_run_conf(uniform / "run.conf"))
+    ref = load_reference(uniform)
+    for x in (3.0, 5.5, 8.0):
+        prof = mean_current_profile(uniform, ref, x, *WINDOW, params)
+        us = json.loads((uniform / "case.json").read_text())["current"]["surface_velocity"]
+        err = current_error(prof, us)
+        assert err < 0.03, f"x = {x}: max |mean u - U| / |U| = {err:.3f}\n{prof.to_string()}"
+
+
+def test_a_no_slip_bed_drags_the_uniform_current(uniform_no_slip: Path) -> None:
+    prof, us = profile(uniform_no_slip)
+    err = current_error(prof, us)
+    assert err > 0.15, f"max |mean u - U| / |U| = {err:.3f}\n{prof.to_string()}"
+    lowest = prof.sort_values("z").iloc[0]
+    assert lowest["u_mean"] < 0.85 * us  # the deficit sits at the bed
 
 
 def test_linear_shear_profile_within_5_percent(sheared: Path) -> None:
