@@ -556,8 +556,15 @@ __device__ inline CellGridView one_row(const CellGridView& G, int row) {
   return g;
 }
 
+// WCF_SPLIT_MIN_BLOCKS: optional minimum resident blocks per SM for the split gather (a build
+// switch for benchmarking register limits; unset = the compiler's choice).
+#ifdef WCF_SPLIT_MIN_BLOCKS
+#define WCF_SPLIT_BOUNDS(t) __launch_bounds__(t, WCF_SPLIT_MIN_BLOCKS)
+#else
+#define WCF_SPLIT_BOUNDS(t) __launch_bounds__(t)
+#endif
 template <class Phys, int kPB>
-__global__ void __launch_bounds__(3 * kPB) interaction_split_kernel(std::uint32_t n_cap, ParticleView P,
+__global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t n_cap, ParticleView P,
                                                                     CellGridView G, Phys ph,
                                                                     float* ax, float* az,
                                                                     float* drho, bool obc,
