@@ -27,7 +27,7 @@ def test_grid_is_one_axis_at_a_time_plus_the_cross():
         if axis in ("base", "dp_x_c0", "eos_c0"):
             continue
         # exactly one setting differs from the base
-        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl") if getattr(p, f) != getattr(base, f)]
+        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed") if getattr(p, f) != getattr(base, f)]
         assert diff == [axis], (axis, p)
     # 6 dp x 4 c0 cross, every pair present
     assert {(p.dp, p.c0) for _, p in pts} >= {(d, c) for d in (0.06, 0.05, 0.04, 0.03, 0.025, 0.02)
@@ -51,6 +51,13 @@ def test_point_overrides_make_a_valid_case(tmp_path):
     assert doc["flume"]["damping"]["x0"] == 11.0 and doc["waves"]["t_focus"] == 10.0
     with pytest.raises(ValueError, match="inlet"):
         T.Point(dp=0.02, c0=109.6, inlet="h7").overrides()
+    # the bed axis: the case's own friction unless forced; the name says so
+    assert not any("visc_boundary_factor" in o for o in p.overrides())
+    fs = T.Point(dp=0.06, c0=43.8, bed="freeslip")
+    assert "physics.visc_boundary_factor=0" in fs.overrides() and fs.name.endswith("_freeslip")
+    assert "physics.visc_boundary_factor=1" in T.Point(dp=0.06, c0=43.8, bed="noslip").overrides()
+    with pytest.raises(ValueError, match="bed"):
+        T.Point(dp=0.02, c0=109.6, bed="rough").overrides()
 
 
 def _rows(pairs):
