@@ -8,7 +8,7 @@ dp = 0.02 m and 109.6 m/s, for 6 s, mean over the window 2-6 s (after the spin-u
 Tolerances (issue 4):
 - uniform current: the depth-mean u within 5 % of the target; with the cases' free-slip bed the
   profile within 3 % of U at every height at x = 3, 5.5 and 8 m (issue 6's Fig. 15 criterion;
-  measured 1.2 / 0.7 / 1.4 %), while the same case with a no-slip bed (visc_boundary_factor 1) is
+  measured 1.2 / 0.7 / 1.4 % on 4a), while the same case with a no-slip bed (visc_boundary_factor 1) is
   off by more than 15 % at mid-domain (measured 33 %: the bed drags the lower layers,
   docs/validation.md "Uniform current: the bed");
 - linear shear: the mean profile within 5 % of |U_s| at every height 0.05 d .. 0.95 d;
@@ -80,9 +80,9 @@ def test_uniform_current_profile_within_3_percent_with_the_free_slip_bed(uniform
     assert json.loads((uniform / "case.json").read_text())["config"]["physics"]["visc_boundary_factor"] == 0
     params = KernelParams.from_conf(read_run_conf(uniform / "run.conf"))
     ref = load_reference(uniform)
+    us = json.loads((uniform / "case.json").read_text())["current"]["surface_velocity"]
     for x in (3.0, 5.5, 8.0):
         prof = mean_current_profile(uniform, ref, x, *WINDOW, params)
-        us = json.loads((uniform / "case.json").read_text())["current"]["surface_velocity"]
         err = current_error(prof, us)
         assert err < 0.03, f"x = {x}: max |mean u - U| / |U| = {err:.3f}\n{prof.to_string()}"
 
