@@ -8,7 +8,12 @@ amplitude and offset. s > 0: the SPH wave leads the theory (arrives early). Tell
 travels at the wrong speed (s growing with x) from one that decays (a falling with x) from one
 born wrong at the inlet (s, a off already next to it).
 
-  .venv/bin/python scripts/eta_phase.py CASE_DIR GAUGES.csv T0 T1
+--target stream-function (regular waves without current) measures against the fully nonlinear
+steady wave of the same height and period (gencase.theory.stream_function) instead of the
+case's theory, its crest timed to the case theory's at the inlet (x = 0) over the window: the
+target whose phase speed has the amplitude dispersion the second-order wave lacks.
+
+  .venv/bin/python scripts/eta_phase.py CASE_DIR GAUGES.csv T0 T1 [--target stream-function]
 """
 from __future__ import annotations
 
@@ -24,6 +29,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT / "postproc"), str(ROOT / "gencase")]
 
+from gencase.theory.stream_function import solve_stream_function  # noqa: E402
 from postproc.reference import load_reference  # noqa: E402
 
 SHIFTS = np.arange(-0.3, 0.3 + 1e-9, 0.0025)
@@ -64,8 +70,27 @@ def gauge_x(column: str, case_dir: Path) -> float:
     raise ValueError(f"{column}: no gauge of that name in {case_dir / 'case.json'}")
 
 
-def fits(case_dir: Path, gauges: Path, t0: float, t1: float) -> list[Fit]:
+def stream_function_target(case_dir: Path, t0: float, t1: float):
+    """eta(x, t) of the stream-function wave of the case's regular wave, in phase at x = 0 with
+    the case theory over [t0, t1]."""
+    doc = json.loads((case_dir / "case.json").read_text())
+    wave, cur = doc["waves"], doc["current"]
+    if wave["kind"] != "regular" or cur["kind"] != "none":
+        raise ValueError(f"{case_dir}: --target stream-function needs a regular wave without current "
+                         f"(this case: waves {wave['kind']}, current {cur['kind']})")
+    sf = solve_stream_function(float(wave["height"]), float(wave["period"]),
+                               float(doc["flume"]["depth"]), float(doc["config"]["constants"]["g"]))
     ref = load_reference(case_dir)
+    t = np.arange(t0, t1, wave["period"] / 200.0)
+    shifts = np.arange(0.0, wave["period"], wave["period"] / 2000.0)
+    err = [np.mean((ref.eta(0.0, t) - sf.eta(0.0, t + s)) ** 2) for s in shifts]
+    tau = float(shifts[int(np.argmin(err))])
+    return lambda x, tt: sf.eta(x, np.asarray(tt) + tau)
+
+
+def fits(case_dir: Path, gauges: Path, t0: float, t1: float, target: str = "case") -> list[Fit]:
+    ref = load_reference(case_dir)
+    eta_th = ref.eta if target == "case" else stream_function_target(case_dir, t0, t1)
     g = pd.read_csv(gauges)
     m = (g["time"] >= t0) & (g["time"] <= t1)
     t = g["time"][m].to_numpy()
@@ -73,8 +98,8 @@ def fits(case_dir: Path, gauges: Path, t0: float, t1: float) -> list[Fit]:
     for c in (c for c in g.columns if c.startswith("eta:")):
         x = gauge_x(c, case_dir)
         eta = g[c][m].to_numpy()
-        th = ref.eta(x, t)
-        lead, amp, left = fit(t, eta, lambda tt, x=x: ref.eta(x, tt))
+        th = eta_th(x, t)
+        lead, amp, left = fit(t, eta, lambda tt, x=x: eta_th(x, tt))
         out.append(Fit(x, lead, amp, float(eta.mean() - th.mean()),
                        float(np.sqrt(np.mean((eta - th) ** 2)) / np.max(np.abs(th))), left))
     return out
@@ -86,9 +111,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("gauges", type=Path, help="gauge CSV of postproc gauges")
     p.add_argument("t0", type=float)
     p.add_argument("t1", type=float)
+    p.add_argument("--target", choices=("case", "stream-function"), default="case",
+                   help="theory to measure against: the case's (default) or the stream-function wave")
     a = p.parse_args(argv)
     print("x_m,lead_s,amplitude_ratio,offset_mm,rmse,rmse_left")
-    for f in fits(a.case_dir, a.gauges, a.t0, a.t1):
+    for f in fits(a.case_dir, a.gauges, a.t0, a.t1, a.target):
         print(f"{f.x:g},{f.lead_s:+.4f},{f.amplitude:.3f},{1000 * f.offset:+.2f},{f.rmse:.4f},{f.rmse_left:.4f}")
     return 0
 
