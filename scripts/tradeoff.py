@@ -114,7 +114,7 @@ def profiles(fine: bool = False, t_focus_cpu: float = 10.0) -> dict[str, Profile
                      "dp_x_c0": tuple((d, c) for d in dps for c in c0s), "bed": ("noslip", "freeslip")})
     cpu = Profile(Point(dp=0.06, c0=43.8, damping_m=6.0, t_focus=t_focus_cpu, t_end=t_focus_cpu + 0.1),
                   {"cfl": (0.3,), "eos": ("tait",), "inlet": ("exact", "h1", "h5"), "c0": (77.5,),
-                   "damping_m": (11.0,), "dp": (0.05,), "bed": ("freeslip",)})
+                   "damping_m": (11.0,), "dp": (0.05,), "bed": ("noslip", "freeslip")})
     return {"paper": paper, "cpu": cpu}
 
 

@@ -7,7 +7,11 @@
   <description>Paper test 3: focused wave.</description>
   <constants g="9.81" rho0="1000" c0="109.6"/>
   <particles dp="0.02"/>
-  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
+  <!-- free-slip bed (visc_boundary_factor 0): the wave theory is inviscid, its Stokes layer (~1 mm) far
+       below dp; a no-slip bed grows a numerical one. dp 0.02 on an H200: RMSE(u) 0.060 -> 0.028,
+       RMSE(w) 0.054 -> 0.034, RMSE(eta) unchanged 0.035 (docs/validation.md) -->
+  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"
+           visc_boundary_factor="0"/>
   <geometry kind="flume" length="22" depth="1.5" height="3"/>
   <waves kind="focused" spectrum="jonswap" gamma="3.3" focus_amplitude="0.05" tp="3" x_focus="5.5" t_focus="16"/>
   <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>

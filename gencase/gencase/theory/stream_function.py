@@ -104,17 +104,22 @@ def _equations(v: FloatArray, n: int, height: float, period: float) -> FloatArra
 def _newton(v: FloatArray, args: tuple, what: str, iterations: int = 30) -> FloatArray:
     """Newton's method on _equations; a forward-difference Jacobian (scipy's fsolve) stalls at
     1e-7 for N >= 8, the central one converges to round-off in three iterations."""
-    for _ in range(iterations):
-        f = _equations(v, *args)
-        if np.max(np.abs(f)) < 1e-13:
-            return v
-        jac = np.empty((len(v), len(v)))
-        for i in range(len(v)):
-            dv = np.zeros(len(v))
-            dv[i] = 1e-6 * max(1.0, abs(v[i]))
-            jac[:, i] = (_equations(v + dv, *args) - _equations(v - dv, *args)) / (2.0 * dv[i])
-        v = v - np.linalg.solve(jac, f)
-    if np.max(np.abs(_equations(v, *args))) > 1e-9 or not np.all(np.isfinite(v)):
+    with np.errstate(all="ignore"):  # a diverging iterate is refused below, not warned about
+        for _ in range(iterations):
+            f = _equations(v, *args)
+            if np.max(np.abs(f)) < 1e-13:
+                return v
+            jac = np.empty((len(v), len(v)))
+            for i in range(len(v)):
+                dv = np.zeros(len(v))
+                dv[i] = 1e-6 * max(1.0, abs(v[i]))
+                jac[:, i] = (_equations(v + dv, *args) - _equations(v - dv, *args)) / (2.0 * dv[i])
+            try:
+                v = v - np.linalg.solve(jac, f)
+            except np.linalg.LinAlgError:
+                break
+        res = np.max(np.abs(_equations(v, *args)))
+    if not res <= 1e-9:
         raise ValueError(f"stream-function wave {what}: Newton did not converge (past breaking?)")
     return v
 
