@@ -10,8 +10,8 @@ born wrong at the inlet (s, a off already next to it).
 
 --target stream-function (regular waves without current) measures against the fully nonlinear
 steady wave of the same height and period (gencase.theory.stream_function) instead of the
-case's theory, its crest timed to the case theory's at the inlet (x = 0) over the window: the
-target whose phase speed has the amplitude dispersion the second-order wave lacks.
+case's theory, its crest where the case theory's is at the inlet (x = 0): the target whose
+phase speed has the amplitude dispersion the second-order wave lacks.
 
   .venv/bin/python scripts/eta_phase.py CASE_DIR GAUGES.csv T0 T1 [--target stream-function]
 """
@@ -29,8 +29,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT / "postproc"), str(ROOT / "gencase")]
 
-from gencase.theory.stream_function import solve_stream_function  # noqa: E402
-from postproc.reference import load_reference  # noqa: E402
+from postproc.reference import load_reference, stream_function_eta  # noqa: E402
 
 SHIFTS = np.arange(-0.3, 0.3 + 1e-9, 0.0025)
 
@@ -70,27 +69,20 @@ def gauge_x(column: str, case_dir: Path) -> float:
     raise ValueError(f"{column}: no gauge of that name in {case_dir / 'case.json'}")
 
 
-def stream_function_target(case_dir: Path, t0: float, t1: float):
-    """eta(x, t) of the stream-function wave of the case's regular wave, in phase at x = 0 with
-    the case theory over [t0, t1]."""
-    doc = json.loads((case_dir / "case.json").read_text())
-    wave, cur = doc["waves"], doc["current"]
-    if wave["kind"] != "regular" or cur["kind"] != "none":
+def stream_function_target(case_dir: Path):
+    """eta(x, t) of the stream-function wave of the case's regular wave, its crest at the case
+    theory's at x = 0 (postproc.reference.stream_function_eta)."""
+    target = stream_function_eta(case_dir)
+    if target is None:
+        doc = json.loads((case_dir / "case.json").read_text())
         raise ValueError(f"{case_dir}: --target stream-function needs a regular wave without current "
-                         f"(this case: waves {wave['kind']}, current {cur['kind']})")
-    sf = solve_stream_function(float(wave["height"]), float(wave["period"]),
-                               float(doc["flume"]["depth"]), float(doc["config"]["constants"]["g"]))
-    ref = load_reference(case_dir)
-    t = np.arange(t0, t1, wave["period"] / 200.0)
-    shifts = np.arange(0.0, wave["period"], wave["period"] / 2000.0)
-    err = [np.mean((ref.eta(0.0, t) - sf.eta(0.0, t + s)) ** 2) for s in shifts]
-    tau = float(shifts[int(np.argmin(err))])
-    return lambda x, tt: sf.eta(x, np.asarray(tt) + tau)
+                         f"(this case: waves {doc['waves']['kind']}, current {doc['current']['kind']})")
+    return target
 
 
 def fits(case_dir: Path, gauges: Path, t0: float, t1: float, target: str = "case") -> list[Fit]:
     ref = load_reference(case_dir)
-    eta_th = ref.eta if target == "case" else stream_function_target(case_dir, t0, t1)
+    eta_th = ref.eta if target == "case" else stream_function_target(case_dir)
     g = pd.read_csv(gauges)
     m = (g["time"] >= t0) & (g["time"] <= t1)
     t = g["time"][m].to_numpy()

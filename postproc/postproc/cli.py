@@ -224,8 +224,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
     where = (f"eta at x = {p.eta_x} m over [{p.eta_window[0]}, {p.eta_window[1]}] s"
              + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
                 if p.profile_x is not None else ""))
-    _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz") if q in res},
-                  "RMSE against linear theory (Eqs. 33-35)", where)
+    _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz",
+                                                  "rmse_eta_stream_function") if q in res},
+                  "RMSE against the case theory (Eqs. 33-35)", where
+                  + ("; rmse_eta_stream_function: Eq. 33 against the stream-function wave of the same"
+                     " H and T" if "rmse_eta_stream_function" in res else ""))
     print(f"wrote {out}")
     return 0
 

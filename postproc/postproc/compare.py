@@ -41,7 +41,7 @@ import numpy as np
 import pandas as pd
 
 from .gauges import FluidCloud, SurfaceMethod, surface_profile, velocity_at_points
-from .reference import CaseReference, load_reference
+from .reference import CaseReference, load_reference, stream_function_eta
 from .rmse import rmse_eta, rmse_profile
 from .runconf import KernelParams, read_run_conf
 from .snapshot import list_snapshots, read_snapshot
@@ -302,9 +302,16 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
     params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
     ref = load_reference(case_dir)
     series, vel = gauge_series(case_dir, ref, protocol.eta_x, protocol.vg_z, params, method)
+    # a regular wave on still water is also measured against the fully nonlinear wave of the same
+    # H and T: the paper's second-order target lacks its amplitude dispersion (docs/validation.md)
+    sf = stream_function_eta(case_dir)
+    if sf is not None:
+        series["eta_stream_function"] = sf(protocol.eta_x, series["time"].to_numpy())
     w = window(series, *protocol.eta_window)
     out: dict = {"protocol": protocol, "eta_series": series,
                  "rmse_eta": rmse_eta(w["eta"], w["eta_theory"])}
+    if sf is not None:
+        out["rmse_eta_stream_function"] = rmse_eta(w["eta"], w["eta_stream_function"])
     if vel is not None:
         out["vel_series"] = vel
     if protocol.eta_profile_time is not None and protocol.eta_profile_range is not None:

@@ -5,7 +5,7 @@ from the code that computed them), so a figure can be redrawn without the snapsh
 
 | file | columns | figures |
 |---|---|---|
-| eta_series.csv | time, eta, eta_theory | 8-10, 18-23 (a) |
+| eta_series.csv | time, eta, eta_theory (eta_stream_function: drawn in Fig. 8 when there) | 8-10, 18-23 (a) |
 | vel_series.csv | time, u, u_theory, w, w_theory | 8, 9 (b, c); 10, 18-23 (c, d) |
 | eta_profile.csv | x, eta, eta_theory | 10, 18-23 (b) |
 | u_profile.csv, w_profile.csv | z, u, u_theory / z, w, w_theory | 10, 18-23 (e, f) |
@@ -38,6 +38,7 @@ from matplotlib.figure import Figure
 MEASURED = dict(color="tab:blue", lw=1.3, label="SPH (this code)")
 THEORY = dict(color="k", lw=1.0, ls="--", label="theory")
 TARGET = dict(color="k", lw=1.0, ls="--", label="target")
+STREAM_FUNCTION = dict(color="tab:green", lw=1.0, ls=":", label="stream function")
 _KEY = re.compile(r"^(test\d+[ab]?)(?:_|$)")
 
 Data = Mapping[str, Path]
@@ -166,6 +167,8 @@ def _wave_series_figure(cmp_dir: Path, out: Path, title: str, vg: str) -> Figure
     fig = Figure(figsize=(8, 8))
     axes = fig.subplots(3, 1, sharex=True)
     _time_panel(axes[0], eta, "eta", "η [m]", f"(a) surface elevation at {at}; {rmse_label(cmp_dir, 'rmse_eta')}")
+    if "eta_stream_function" in eta.columns:  # a regular wave: also the fully nonlinear wave
+        axes[0].plot(eta["time"], eta["eta_stream_function"], **STREAM_FUNCTION)
     _time_panel(axes[1], vel, "u", "u [m/s]", f"(b) horizontal velocity at {at}, {vg}")
     _time_panel(axes[2], vel, "w", "w [m/s]", f"(c) vertical velocity at {at}, {vg}")
     axes[0].legend(fontsize=8, loc="upper right")

@@ -53,3 +53,23 @@ def load_reference(case_dir: str | os.PathLike[str]) -> CaseReference:
     except (KeyError, TypeError, ValueError) as e:
         raise ValueError(f"{path}: not a wave/current case description ({e})") from None
     return CaseReference(field=build_field(wave, current, depth, g), depth=depth)
+
+
+def stream_function_eta(case_dir: str | os.PathLike[str]):
+    """eta(x, t) [m] of the fully nonlinear steady wave (gencase.theory.stream_function) with the
+    height, period and phase of the case's regular wave, or None when the case is not a regular
+    wave without current. The crest is where the case theory's is at x = 0 (theta = k x - omega t
+    + phase = 0 at the inlet); downstream it runs ahead of a second-order target by its amplitude
+    dispersion (docs/theory.md)."""
+    from gencase.theory.stream_function import solve_stream_function
+
+    path = Path(case_dir) / "case.json"
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    wave, cur = doc.get("waves") or {}, doc.get("current") or {}
+    if wave.get("kind") != "regular" or cur.get("kind", "none") != "none":
+        return None
+    period = float(wave["period"])
+    sf = solve_stream_function(float(wave["height"]), period, float(doc["flume"]["depth"]),
+                               float(doc["config"]["constants"]["g"]))
+    shift = float(wave.get("phase", 0.0)) * period / (2.0 * np.pi)
+    return lambda x, t: sf.eta(x, np.asarray(t, dtype=float) - shift)

@@ -66,6 +66,8 @@ def test_summary_collects_rmse_and_runs(tiny):
     rmse = {row["quantity"]: row for row in
             __import__("csv").DictReader(open(out / WAVE / "compare" / "rmse.csv"))}
     assert {r["quantity"] for r in wave} == set(rmse) and "rmse_eta" in rmse
+    # a regular wave on still water is also measured against the stream-function wave
+    assert "rmse_eta_stream_function" in rmse
     for r in wave:
         src = rmse[r["quantity"]]
         assert float(r["this_code"]) == pytest.approx(float(src["this_code"]), rel=1e-4)

@@ -46,8 +46,8 @@ def _case(tmp_path, waves, current=None):
 def test_the_stream_function_target_is_timed_at_the_inlet_and_runs_ahead_downstream(tmp_path):
     sys.path[:0] = [str(ROOT / "postproc"), str(ROOT / "gencase")]
     from postproc.reference import load_reference
-    case = _case(tmp_path, {"kind": "regular", "order": 2, "height": 0.15, "period": 2.0})
-    sf = E.stream_function_target(case, 7.5, 15.0)
+    case = _case(tmp_path, {"kind": "regular", "order": 2, "height": 0.15, "period": 2.0, "phase": 0.7})
+    sf = E.stream_function_target(case)
     ref = load_reference(case)
     t = np.arange(7.5, 15.0, 0.01)
     s0, a0, _ = E.fit(t, sf(0.0, t), lambda tt: ref.eta(0.0, tt))
@@ -60,4 +60,4 @@ def test_the_stream_function_target_is_timed_at_the_inlet_and_runs_ahead_downstr
 def test_the_stream_function_target_refuses_an_irregular_sea(tmp_path):
     case = _case(tmp_path, {"kind": "irregular", "hs": 0.1, "tp": 2.0})
     with pytest.raises(ValueError, match="needs a regular wave without current"):
-        E.stream_function_target(case, 0.0, 10.0)
+        E.stream_function_target(case)

@@ -106,6 +106,18 @@ def test_wave_series_figures_draw_measured_and_theory(tmp_path: Path, fn, key: s
         np.testing.assert_allclose(line(a, "theory").get_xdata(), df["time"])
     assert "RMSE 0.100 (paper 0.093)" in ax[0].get_title()
     assert "kernel mass sum test" in " ".join(t.get_text() for t in fig.texts)
+    assert "stream function" not in [ln.get_label() for ln in ax[0].get_lines()]  # optional column
+
+
+def test_fig08_draws_the_stream_function_wave_when_compare_wrote_it(tmp_path: Path) -> None:
+    cmp_dir = tmp_path / "test01_x" / "compare"
+    meta(cmp_dir)
+    rmse(cmp_dir, [("rmse_eta", 0.1, 0.093)])
+    data = series_files(cmp_dir)
+    eta = data["eta_series"].assign(eta_stream_function=lambda d: 1.1 * d["eta_theory"])
+    eta.to_csv(cmp_dir / "eta_series.csv", index=False)
+    fig = F.fig08_regular_wave({"test01": cmp_dir}, tmp_path / "f.png")
+    np.testing.assert_allclose(line(fig.axes[0], "stream function").get_ydata(), eta["eta_stream_function"])
 
 
 @pytest.mark.parametrize("fn,key", [(F.fig10_focused_wave, "test03"), (F.fig23_focused_power_opposing, "test12")])
