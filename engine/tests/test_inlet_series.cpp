@@ -1,9 +1,14 @@
-// Readers of inlet.dat (wcf-inlet 1) and current.dat (wcf-current 1), docs/formats.md 4-5.
+// Readers of inlet.dat (wcf-inlet 1 and 2) and current.dat (wcf-current 1), docs/formats.md 4-5.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "io/inlet_series.h"
+#include "physics/open_boundary_setup.h"
 
 using namespace wcf;
 
@@ -30,6 +35,19 @@ std::string inlet_text(int n_rows_key = 3, const std::string& row2 = "",
   h += "1 1.60 0.3 0.4 0.5 1.40 0.6 0.7 0.8\n";
   h += row2.empty() ? "2 1.70 0.5 0.6 0.7 1.30 0.8 0.9 1.0\n" : row2 + "\n";
   return h;
+}
+
+// The same series in format 2: strip_width and the strip-averaged surface as the last column.
+std::string inlet2_text(bool with_width = true, const std::string& format = "wcf-inlet 2") {
+  std::string t = inlet_text();
+  t.replace(t.find("wcf-inlet 1"), 11, format);
+  if (with_width) t.replace(t.find("# columns"), 0, "# strip_width = 1.6\n");
+  t.replace(t.find("u_1_2\n"), 6, "u_1_2 zs_strip\n");
+  t.replace(t.find("m/s m/s\n"), 8, "m/s m/s m\n");
+  t.replace(t.find("0.6\n1 "), 4, "0.6 1.45\n");
+  t.replace(t.find("0.8\n2 "), 4, "0.8 1.55\n");
+  t.replace(t.find("1.0\n"), 4, "1.0 1.65\n");
+  return t;
 }
 
 std::string current_text(const std::string& rows = "0 0.1\n0.75 0.15\n1.5 0.2\n",
@@ -87,6 +105,57 @@ TEST(InletSeries, RejectsBadInputNamingFileAndLine) {
   std::string bad_heights = inlet_text();
   bad_heights.replace(bad_heights.find("0.1, 0.7, 1.4"), 13, "0.1, 0.7, 0.5");
   expect_error(bad_heights, "case/inlet.dat:6: key 'heights': expected strictly increasing");
+}
+
+TEST(InletSeries, Format2CarriesTheStripTargetOfTheAbsorbingInlet) {
+  const InletSeries s = parse_inlet_series(inlet2_text(), "inlet.dat");
+  EXPECT_DOUBLE_EQ(s.strip_width, 1.6);
+  ASSERT_EQ(s.zs_strip.size(), 3u);
+  const InletFrame f = s.frame_at(0.25);
+  EXPECT_EQ(f.has_strip, 1);
+  EXPECT_NEAR(f.zs_strip, 1.475, 1e-6);
+  EXPECT_NEAR(f.zs[1], 1.475, 1e-6);  // the other columns unchanged
+  EXPECT_NEAR(f.u[1 * 3 + 2], 0.65, 1e-6);
+  // the Flather target: the strip average, not the innermost section (zs_1 = 1.475 here too, so
+  // compare at a time where they differ)
+  const InletFrame g = s.frame_at(1.0);
+  EXPECT_NEAR(inlet_target_level(g, 1.5), 1.55 - 1.5, 1e-6);
+  const InletFrame g1 = parse_inlet_series(inlet_text(), "inlet.dat").frame_at(1.0);
+  EXPECT_EQ(g1.has_strip, 0);
+  EXPECT_NEAR(inlet_target_level(g1, 1.5), 1.40 - 1.5, 1e-6);  // format 1: innermost section (x = -0.04)
+
+  expect_error(inlet2_text(false), "case/inlet.dat:10: missing header key 'strip_width' (format wcf-inlet 2)");
+  expect_error(inlet2_text(true, "wcf-inlet 1"), "key 'strip_width': not a key of format wcf-inlet 1");
+  expect_error(inlet2_text(true, "wcf-inlet 3"), "key 'format': expected 'wcf-inlet 1' or 'wcf-inlet 2'");
+  std::string neg = inlet2_text();
+  neg.replace(neg.find("0.6 1.45"), 8, "0.6 -1.0");
+  expect_error(neg, "case/inlet.dat:12: zs_strip must be > 0");
+}
+
+TEST(InletSeries, StripWidthMustBeTheAbsorbingInletsStrip) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("wcf_strip_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "inlet.dat") << inlet2_text();
+  RunConfig cfg;
+  cfg.open_boundaries = true;
+  cfg.inlet_file = "inlet.dat";
+  cfg.still_water_level = 1.5;
+  cfg.dp = 0.02;
+  cfg.buffer_layers = 40;  // the buffer spans the sections (x >= -0.8 m)
+  cfg.absorption_strip = 1.2;
+  EXPECT_NO_THROW(read_open_boundary_inputs(cfg, dir.string()));  // no absorbing inlet: unused
+  cfg.inlet_absorption = true;
+  try {
+    read_open_boundary_inputs(cfg, dir.string());
+    ADD_FAILURE() << "no error for strip_width 1.6 against absorption_strip 1.2";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inlet.dat: strip_width 1.6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("absorption_strip 1.2"), std::string::npos) << e.what();
+  }
+  cfg.absorption_strip = 1.6;
+  EXPECT_NEAR(read_open_boundary_inputs(cfg, dir.string()).inlet.zs_strip[2], 1.65, 1e-6);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CurrentProfile, ParsesAndInterpolatesLinearlyInZ) {

@@ -139,6 +139,7 @@ def write_sea_files(res: Resolved, outdir: Path, case: ParsedCase | None = None)
             x_sections=inlet.inlet_section_centres(ob.buffer_layers, dp, ob.inlet_sections),
             heights=inlet.model_heights(res.inlet_model, ob.inlet_heights, res.still_water_level, dp),
             t_end=cfg.run.t_end,
+            strip_width=res.absorption_strip,  # the absorbing inlet's target (docs/engine.md)
         )
     except ValueError as e:  # theory errors (dispersion, blocking, spectrum, inlet) are ValueErrors
         origin = case.origin(key) if case is not None else None

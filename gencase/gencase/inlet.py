@@ -11,8 +11,10 @@
 - reconstruct(): that profile-from-heights rule (1: constant, 2: straight line, 3: exact parabola,
   >= 4: piecewise linear, held constant outside the end heights), used for the error study.
 - sample_interval(): the time step of the series (linear interpolation in time; rule below).
-- write_inlet_files(): writes `inlet.dat` (format wcf-inlet 1) and `current.dat` (wcf-current 1),
-  both described in docs/formats.md sections 4 and 5. Everything is validated and computed before
+- strip_mean_surface(): the theory surface averaged over the absorbing inlet's level strip with the
+  engine's triangular weight (the inlet Flather target; engine/src/physics/absorbing_boundary.h).
+- write_inlet_files(): writes `inlet.dat` (format wcf-inlet 2, or 1 without a strip) and
+  `current.dat` (wcf-current 1), both described in docs/formats.md sections 4 and 5. Everything is validated and computed before
   anything is written; files appear complete (temporary name, then rename).
 
 Sampling rule: linear interpolation of a sinusoid of angular frequency omega sampled every dt errs by
@@ -36,7 +38,11 @@ from .theory.kinematics import WaveField
 
 FloatArray = NDArray[np.float64]
 
-INLET_FORMAT = "wcf-inlet 1"
+INLET_FORMAT = "wcf-inlet 2"  # with the strip column; "wcf-inlet 1" without (still read by the engine)
+INLET_FORMAT_NO_STRIP = "wcf-inlet 1"
+#: Gauss-Legendre points on each half of the strip's triangular weight (16: exact for polynomials
+#: of degree 31 in x on each half, i.e. to round-off for a wave of length >= the strip)
+STRIP_GAUSS_POINTS = 16
 CURRENT_FORMAT = "wcf-current 1"
 INTERP_EPS = 1e-4
 DT_MAX = 0.01
@@ -190,11 +196,38 @@ class InletSeries:
     heights: FloatArray  # (nh,) engine frame, m above the bed
     z_surface: FloatArray  # (ns, nt) engine frame, d + eta
     u: FloatArray  # (ns, nh, nt) total horizontal velocity
+    strip_width: float = 0.0  # [m]; 0: no strip column (format 1)
+    z_strip: FloatArray | None = None  # (nt,) engine frame, d + strip-averaged eta
+
+
+def strip_weight(q: ArrayLike, width: float) -> FloatArray:
+    """The engine's triangular weight [1/m] of the level strip at distance q from the interface
+    (physics/absorbing_boundary.h strip_weight): peak 2/width at the centre, integral 1."""
+    qq = np.asarray(q, dtype=float)
+    half = 0.5 * width
+    r = np.where(qq < half, qq, width - qq)
+    return np.where((qq > 0.0) & (qq < width), r / (half * half), 0.0)
+
+
+def strip_mean_surface(field: WaveField, t: ArrayLike, width: float,
+                       n_gauss: int = STRIP_GAUSS_POINTS) -> FloatArray:
+    """eta averaged over the strip x in [0, width] (x = 0 the inlet interface, fluid side) with the
+    triangular weight, at times t: Gauss-Legendre on each half, where the weight is linear."""
+    if not (width > 0.0 and math.isfinite(width)):
+        raise InletError(f"strip width must be positive, got {width!r}")
+    g, wg = np.polynomial.legendre.leggauss(n_gauss)
+    half = 0.5 * width
+    xq = np.concatenate([0.5 * half * (g + 1.0), half + 0.5 * half * (g + 1.0)])
+    wq = np.concatenate([wg, wg]) * 0.5 * half * strip_weight(xq, width)
+    tt = np.asarray(t, dtype=float)
+    eta = field.eta(xq[:, None], tt.reshape(1, -1))
+    return (wq @ eta).reshape(tt.shape)
 
 
 def compute_inlet_series(field: WaveField, x_sections: Sequence[float], heights: Sequence[float],
-                         t_end: float, dt: float | None = None) -> InletSeries:
-    """Evaluate eta and u at the sections and heights for t in [0, t_end]."""
+                         t_end: float, dt: float | None = None, strip_width: float = 0.0) -> InletSeries:
+    """Evaluate eta and u at the sections and heights for t in [0, t_end]; with strip_width > 0
+    also the strip-averaged surface (strip_mean_surface)."""
     if not (t_end > 0.0 and math.isfinite(t_end)):
         raise InletError(f"t_end must be positive, got {t_end!r}")
     xs = np.asarray(list(x_sections), dtype=float)
@@ -209,7 +242,9 @@ def compute_inlet_series(field: WaveField, x_sections: Sequence[float], heights:
     zt = h - field.depth  # theory frame
     eta = field.eta(xs[:, None], t[None, :])
     u = field.u(xs[:, None, None], zt[None, :, None], t[None, None, :])
-    return InletSeries(t=t, x_sections=xs, heights=h, z_surface=field.depth + eta, u=u)
+    z_strip = field.depth + strip_mean_surface(field, t, strip_width) if strip_width > 0.0 else None
+    return InletSeries(t=t, x_sections=xs, heights=h, z_surface=field.depth + eta, u=u,
+                       strip_width=float(strip_width), z_strip=z_strip)
 
 
 # ------------------------------------------------------------------ current profile points
@@ -258,8 +293,12 @@ def format_inlet(series: InletSeries, depth: float) -> str:
         for j in range(nh):
             cols.append(f"u_{i}_{j}")
             units.append("m/s")
+    strip = series.z_strip is not None
+    if strip:
+        cols.append("zs_strip")
+        units.append("m")
     head = [
-        f"# format = {INLET_FORMAT}",
+        f"# format = {INLET_FORMAT if strip else INLET_FORMAT_NO_STRIP}",
         f"# still_water_level = {depth:.10g}",
         f"# n_sections = {ns}",
         f"# x_sections = {_fmt_list(series.x_sections)}",
@@ -267,6 +306,7 @@ def format_inlet(series: InletSeries, depth: float) -> str:
         f"# heights = {_fmt_list(series.heights)}",
         f"# n_rows = {series.t.size}",
         f"# t_end = {series.t[-1]:.10g}",
+        *([f"# strip_width = {series.strip_width:.10g}"] if strip else []),
         f"# columns = {' '.join(cols)}",
         f"# units = {' '.join(units)}",
     ]
@@ -279,6 +319,8 @@ def format_inlet(series: InletSeries, depth: float) -> str:
         for j in range(nh):
             data[:, c] = series.u[i, j]
             c += 1
+    if strip:
+        data[:, c] = series.z_strip
     body = "\n".join(" ".join(f"{v:.9e}" for v in row) for row in data)
     return "\n".join(head) + "\n" + body + "\n"
 
@@ -302,15 +344,18 @@ def format_current(profile: CurrentProfile) -> str:
 
 def write_inlet_files(outdir: pathlib.Path, field: WaveField, *, x_sections: Sequence[float],
                       heights: Sequence[float] | None, t_end: float, dt: float | None = None,
+                      strip_width: float = 0.0,
                       inlet_name: str = "inlet.dat", current_name: str = "current.dat") -> dict[str, pathlib.Path]:
     """Compute and write the inlet series and the current profile into outdir. heights=None picks
-    default_heights(field). Returns {'inlet': path, 'current': path}. Nothing is written on error."""
+    default_heights(field); strip_width > 0 adds the absorbing inlet's target (format 2).
+    Returns {'inlet': path, 'current': path}. Nothing is written on error."""
     out = pathlib.Path(outdir)
     if not out.is_dir():
         raise InletError(f"{out}: output directory does not exist")
     h = default_heights(field) if heights is None else list(heights)
-    series = compute_inlet_series(field, x_sections, h, t_end, dt)
-    if not (np.all(np.isfinite(series.u)) and np.all(np.isfinite(series.z_surface))):
+    series = compute_inlet_series(field, x_sections, h, t_end, dt, strip_width)
+    finite = np.all(np.isfinite(series.u)) and np.all(np.isfinite(series.z_surface))
+    if not (finite and (series.z_strip is None or np.all(np.isfinite(series.z_strip)))):
         raise InletError("inlet series contains non-finite values")  # pragma: no cover
     inlet_text = format_inlet(series, field.depth)
     current_text = format_current(field.current)

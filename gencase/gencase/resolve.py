@@ -270,9 +270,9 @@ def _check_gauges(case: ParsedCase, length: float, height: float) -> None:
 def _absorption(case: ParsedCase) -> tuple[str, str, float, float]:
     """Resolved (outlet, inlet, strip, tau) of the absorbing open boundaries (docs/engine.md
     "Absorbing open boundaries"). A tank has none. "auto": the outlet is flather when the case has
-    waves or a current; the inlet is flather when it has a current and no waves (with waves the strip
-    level differs from the theory at the buffer section by the incident wave's phase over the distance,
-    which the correction would feed back into the generated wave). Strip default: the depth rounded up to an even multiple of dp (at least
+    waves or a current; the inlet is flather when it has a current and no waves (with waves its target
+    is the theory averaged over the strip, inlet.dat format 2, but measured on test 8 it does not
+    cure the mass balance: docs/engine.md "Defaults"). Strip default: the depth rounded up to an even multiple of dp (at least
     4 dp; an even multiple makes the triangular weight sum exactly per lattice row); tau default:
     0.1 of the long-wave transit time L / sqrt(g d)."""
     cfg = case.config

@@ -264,8 +264,12 @@ def test_flume_with_waves_writes_inlet_files(tmp_path, write_case, run_cli):
     from gencase.inlet import read_inlet
 
     header, data = read_inlet(out / "inlet.dat")
-    assert header["format"] == "wcf-inlet 1" and int(header["n_sections"]) == 3 and int(header["n_heights"]) == 3
+    assert header["format"] == "wcf-inlet 2" and int(header["n_sections"]) == 3 and int(header["n_heights"]) == 3
     assert data[-1, 0] == pytest.approx(0.1)  # the series covers [0, t_end]
+    # the absorbing inlet's target is averaged over the strip run.conf names
+    runconf = dict(l.split(" = ", 1) for l in (out / "run.conf").read_text().splitlines() if " = " in l)
+    assert float(header["strip_width"]) == pytest.approx(float(runconf["absorption_strip"]))
+    assert header["columns"].split()[-1] == "zs_strip"
     cheader, _ = read_inlet(out / "current.dat")
     assert cheader["kind"] == "uniform"
     doc = json.loads((out / "case.json").read_text())

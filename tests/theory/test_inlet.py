@@ -42,6 +42,46 @@ def test_default_heights():
     assert len(inlet.default_heights(build_field(WaveSpec(), CurrentSpec("power", 0.1), 1.5), n=6)) == 6
 
 
+def test_strip_weight_is_the_engines_triangle():
+    w = 1.6
+    q = np.linspace(-0.1, 1.7, 181)
+    wt = inlet.strip_weight(q, w)
+    assert wt[(q <= 0) | (q >= w)].max() == 0.0 and inlet.strip_weight(0.8, w) == pytest.approx(2.0 / w)
+    fine = np.linspace(0.0, w, 20001)
+    assert np.trapezoid(inlet.strip_weight(fine, w), fine) == pytest.approx(1.0, abs=1e-7)
+
+
+@pytest.mark.parametrize("current", [0.0, -0.15, 0.2])
+def test_strip_mean_surface_linear_closed_form(current):
+    """A linear wave a cos(kx - wt) averaged with the triangle of width W (the convolution of two
+    boxes of width W/2) is a sinc^2(kW/4) cos(kW/2 - wt), sinc(y) = sin(y)/y."""
+    f = build_field(WaveSpec(kind="regular", order=1, height=0.1, period=2.0),
+                    CurrentSpec("uniform" if current else "none", current), 1.5)
+    a, k, om = 0.05, float(f.mode_k[0]), float(f.mode_omega[0])
+    t = np.linspace(0.0, 4.0, 41)
+    for width in (0.3, 1.6, 3.0):  # up to half a wave length (k W / 4 = 0.67 at 3 m)
+        y = k * width / 4.0
+        want = a * (math.sin(y) / y) ** 2 * np.cos(k * width / 2.0 - om * t)
+        assert np.allclose(inlet.strip_mean_surface(f, t, width), want, atol=1e-12)
+    with pytest.raises(inlet.InletError):
+        inlet.strip_mean_surface(f, t, 0.0)
+
+
+def test_write_strip_column(tmp_path):
+    d, width = 1.5, 1.52
+    f = build_field(FOCUSED, CurrentSpec("uniform", -0.1), d)
+    xs = inlet.inlet_section_centres(8, 0.02)
+    paths = inlet.write_inlet_files(tmp_path, f, x_sections=xs, heights=None, t_end=20.0, strip_width=width)
+    head, data = inlet.read_inlet(paths["inlet"])
+    assert head["format"] == "wcf-inlet 2" and float(head["strip_width"]) == width
+    cols = head["columns"].split()
+    assert cols[-1] == "zs_strip" and data.shape[1] == len(cols)
+    t = data[:, 0]
+    assert np.allclose(data[:, -1], d + inlet.strip_mean_surface(f, t, width), atol=2e-9)
+    # a focused group near its focus varies over the strip: the average is not the buffer's surface
+    assert np.max(np.abs(data[:, -1] - data[:, cols.index("zs_2")])) > 1e-3
+
+
 def test_write_and_read_back(tmp_path):
     d = 1.5
     f = build_field(FOCUSED, CurrentSpec("power", 0.09), d)

@@ -84,8 +84,10 @@ struct DatFile {
   }
 };
 
+// keys: required, in any order; optional: allowed, not required.
 DatFile parse_dat(const std::string& text, const std::string& source,
-                  const std::vector<std::string>& keys) {
+                  const std::vector<std::string>& keys,
+                  const std::vector<std::string>& optional = {}) {
   DatFile f;
   f.source = source;
   std::stringstream ss(text);
@@ -102,7 +104,8 @@ DatFile parse_dat(const std::string& text, const std::string& source,
       const auto eq = body.find('=');
       if (eq == std::string::npos) f.fail(line, "expected '# key = value'");
       const std::string key = trim(body.substr(0, eq));
-      if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      if (std::find(keys.begin(), keys.end(), key) == keys.end() &&
+          std::find(optional.begin(), optional.end(), key) == optional.end())
         f.fail(line, "unknown key '" + (key.size() <= 80 ? key : key.substr(0, 77) + "...") + "'");
       if (f.header.count(key))
         f.fail(line, "duplicate key '" + key + "' (first on line " +
@@ -162,8 +165,16 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
   const std::vector<std::string> keys = {"format", "still_water_level", "n_sections", "x_sections",
                                          "n_heights", "heights", "n_rows", "t_end", "columns",
                                          "units"};
-  const DatFile f = parse_dat(text, source, keys);
-  check_format(f, "wcf-inlet 1");
+  const DatFile f = parse_dat(text, source, keys, {"strip_width"});
+  // format 2 (docs/formats.md section 4) adds strip_width and the last column zs_strip: the
+  // theory surface averaged over the absorbing inlet's level strip (the Flather target)
+  const std::string& fmt = f.str("format");
+  if (fmt != "wcf-inlet 1" && fmt != "wcf-inlet 2") f.fail_key("format", "expected 'wcf-inlet 1' or 'wcf-inlet 2'");
+  const bool has_strip = fmt == "wcf-inlet 2";
+  if (has_strip && !f.header.count("strip_width"))
+    f.fail(f.last_header_line, "missing header key 'strip_width' (format wcf-inlet 2)");
+  if (!has_strip && f.header.count("strip_width"))
+    f.fail_key("strip_width", "not a key of format wcf-inlet 1 (use wcf-inlet 2)");
   InletSeries s;
   s.source = source;
   s.still_water_level = f.real("still_water_level");
@@ -187,6 +198,10 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
   }
   s.n_rows = f.integer("n_rows", 2, 100000000);
   s.t_end = f.real("t_end");
+  if (has_strip) {
+    s.strip_width = f.real("strip_width");
+    if (!(s.strip_width > 0)) f.fail_key("strip_width", "expected a strip width > 0 [m]");
+  }
   std::vector<std::string> cols = {"t"};
   std::vector<std::string> units = {"s"};
   for (int i = 0; i < s.n_sections; ++i) {
@@ -196,6 +211,10 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
       cols.push_back("u_" + std::to_string(i) + "_" + std::to_string(j));
       units.push_back("m/s");
     }
+  }
+  if (has_strip) {
+    cols.push_back("zs_strip");
+    units.push_back("m");
   }
   check_words(f, "columns", cols);
   check_words(f, "units", units);
@@ -225,6 +244,11 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
         s.u.push_back(static_cast<float>(row[c++]));
       }
     }
+    if (has_strip) {
+      if (!(row[c] > 0 && static_cast<float>(row[c]) > 0 && fits_float(row[c])))
+        f.fail(line, "zs_strip must be > 0 (above the bed) and within float range");
+      s.zs_strip.push_back(static_cast<float>(row[c++]));
+    }
   }
   if (std::fabs(s.t.back() - s.t_end) > 1e-6 * std::max(1.0, std::fabs(s.t_end)))
     f.fail_key("t_end", "does not match the time of the last row (" + std::to_string(s.t.back()) + ")");
@@ -245,6 +269,7 @@ InletSeriesView InletSeries::view() const {
   v.t = t.data();
   v.zs = zs.data();
   v.u = u.data();
+  v.zs_strip = zs_strip.empty() ? nullptr : zs_strip.data();
   return v;
 }
 
@@ -319,6 +344,14 @@ OpenBoundaryInputs read_open_boundary_inputs(const RunConfig& cfg, const std::st
       if (xs < -w * (1 + 1e-6) - 1e-12 || xs > 1e-12)
         throw InputError(in.inlet.source + ": x_sections value " + std::to_string(xs) +
                          " lies outside the inlet buffer [" + std::to_string(-w) + ", 0]");
+    // the absorbing inlet's target is the theory over its own strip (physics/absorbing_boundary.h)
+    if (cfg.inlet_absorption && in.inlet.strip_width > 0 &&
+        std::fabs(in.inlet.strip_width - cfg.absorption_strip) > 1e-6 * std::max(1.0, cfg.absorption_strip))
+      throw InputError(in.inlet.source + ": strip_width " + std::to_string(in.inlet.strip_width) +
+                       " m differs from run.conf absorption_strip " +
+                       std::to_string(cfg.absorption_strip) +
+                       " m (the inlet's Flather target is the theory averaged over that strip: "
+                       "regenerate the case with gencase)");
   }
   if (!cfg.current_file.empty()) {
     in.current = read_current_profile((dir / cfg.current_file).string());

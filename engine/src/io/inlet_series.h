@@ -1,5 +1,5 @@
-// Readers of the inlet series `inlet.dat` (format `wcf-inlet 1`, docs/formats.md section 4) and
-// of the current profile `current.dat` (`wcf-current 1`, section 5), and the open-boundary
+// Readers of the inlet series `inlet.dat` (formats `wcf-inlet 1` and `2`, docs/formats.md section
+// 4) and of the current profile `current.dat` (`wcf-current 1`, section 5), and the open-boundary
 // inputs of a case. Errors: InputError "FILE:LINE: ..." (missing/unknown/duplicate key, a row
 // of the wrong length, non-increasing t or z, a row count different from n_rows/n_points).
 #pragma once
@@ -22,6 +22,10 @@ struct InletSeries {
   std::vector<double> t;           // n_rows, strictly increasing from 0
   std::vector<float> zs;           // [row * n_sections + s]
   std::vector<float> u;            // [(row * n_sections + s) * n_heights + j]
+  // format 2: the theory surface averaged over the inlet's absorbing strip [0, strip_width]
+  // (engine frame, one per row); empty for format 1
+  double strip_width = 0;
+  std::vector<float> zs_strip;
 
   // The series at time `time`: linear in time between rows, the first/last row held outside.
   // (physics/inlet_profile.h inlet_frame_at: the same function the CUDA backend runs).

@@ -33,6 +33,10 @@ struct InletFrame {
   float heights[kMaxInletHeights] = {0.f};      // engine frame, strictly increasing
   float zs[kMaxInletSections] = {0.f};          // surface height of each section, engine frame
   float u[kMaxInletSections * kMaxInletHeights] = {0.f};  // u[s * n_heights + j]
+  // inlet.dat format 2: the theory surface averaged over the absorbing inlet's level strip
+  // (the Flather target, physics/absorbing_boundary.h); has_strip = 0 for format 1
+  int has_strip = 0;
+  float zs_strip = 0.f;
 };
 
 // The exact parabola through (z[0], u[0]), (z[1], u[1]), (z[2], u[2]) evaluated at zq, in
@@ -100,6 +104,7 @@ struct InletSeriesView {
   const double* t = nullptr;
   const float* zs = nullptr;
   const float* u = nullptr;
+  const float* zs_strip = nullptr;  // zs_strip[r], or nullptr (format 1)
 };
 
 // Rows bracketing `time` and the weight of the later one: linear between rows, the first/last
@@ -147,13 +152,24 @@ WCF_HD inline void inlet_frame_header(const InletSeriesView& s, InletFrame& fr) 
   fr.n_heights = s.n_heights;
   for (int i = 0; i < s.n_sections; ++i) fr.x_sections[i] = static_cast<float>(s.x_sections[i]);
   for (int j = 0; j < s.n_heights; ++j) fr.heights[j] = static_cast<float>(s.heights[j]);
+  fr.has_strip = s.zs_strip != nullptr;
 }
 
-// Value k of a frame, k in [0, n_sections (1 + n_heights)): k < n_sections the surface zs[k],
-// else the velocity u[k - n_sections] (one device thread per value).
+// Number of time-dependent values of a frame: the surfaces, the velocities and, for format 2,
+// the strip surface.
+WCF_HD inline int inlet_frame_n_values(const InletSeriesView& s) {
+  return s.n_sections * (1 + s.n_heights) + (s.zs_strip != nullptr ? 1 : 0);
+}
+
+// Value k of a frame, k in [0, inlet_frame_n_values): k < n_sections the surface zs[k], then
+// the velocities u[k - n_sections], last the strip surface (one device thread per value).
 WCF_HD inline void inlet_frame_value(const InletSeriesView& s, const InletRowWeight& rw, int k,
                                      InletFrame& fr) {
   const long long ns = s.n_sections, nh = s.n_heights, r0 = rw.r0, r1 = rw.r1;
+  if (k == ns * (1 + nh)) {
+    fr.zs_strip = inlet_lerp(s.zs_strip[r0], s.zs_strip[r1], rw.w);
+    return;
+  }
   if (k < ns) {
     fr.zs[k] = inlet_lerp(s.zs[r0 * ns + k], s.zs[r1 * ns + k], rw.w);
     return;
@@ -167,7 +183,7 @@ WCF_HD inline InletFrame inlet_frame_at(const InletSeriesView& s, double time) {
   InletFrame fr;
   inlet_frame_header(s, fr);
   const InletRowWeight rw = inlet_row_weight(s.t, s.n_rows, time);
-  const int nv = s.n_sections * (1 + s.n_heights);
+  const int nv = inlet_frame_n_values(s);
   for (int k = 0; k < nv; ++k) inlet_frame_value(s, rw, k, fr);
   return fr;
 }

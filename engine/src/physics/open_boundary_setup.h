@@ -4,7 +4,7 @@
 // same ObcState per evaluation with obc_state_fields() + inlet_frame_value().
 //   - obc_state_fields(): every field of ObcState except the inlet frame;
 //   - still_water_frame(): the inlet frame when inlet_file = none (vx = 0, zs = d);
-//   - inlet_target_level(): eta_theory - d of a frame (absorbing inlet: innermost section);
+//   - inlet_target_level(): eta_theory - d of a frame (absorbing inlet: strip average or innermost section);
 //   - obc_zones(), setup_open_boundary_particles(): zone geometry and checks, the lattice
 //     column of each buffer completed to its highest surface + 2 dp, buffer particles at or
 //     above the imposed surface moved to the inactive set (the CPU backend's set-up, as
@@ -53,8 +53,10 @@ WCF_HD inline void still_water_frame(float still_water_level, InletFrame& f) {
   f.u[0] = 0.f;
 }
 
-// eta_theory - d of a frame: the surface of the innermost section (largest x_sections).
+// eta_theory - d of a frame, the absorbing inlet's target: the theory averaged over its level
+// strip (inlet.dat format 2), else the surface of the innermost section (largest x_sections).
 WCF_HD inline double inlet_target_level(const InletFrame& f, double still_water_level) {
+  if (f.has_strip) return static_cast<double>(f.zs_strip) - still_water_level;
   int inner = 0;
   for (int s = 1; s < f.n_sections; ++s)
     if (f.x_sections[s] > f.x_sections[inner]) inner = s;

@@ -874,7 +874,7 @@ __global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, const Contr
   }
   if (!O.has_inlet) return;
   const InletRowWeight rw = inlet_row_weight(O.series.t, O.series.n_rows, t);
-  const int nv = O.series.n_sections * (1 + O.series.n_heights);
+  const int nv = inlet_frame_n_values(O.series);
   for (int k = threadIdx.x; k < nv; k += blockDim.x) inlet_frame_value(O.series, rw, k, st->inlet);
 }
 
@@ -1441,12 +1441,14 @@ class SolverCuda final : public Solver {
       series_t_.upload(in.inlet.t);
       series_zs_.upload(in.inlet.zs);
       series_u_.upload(in.inlet.u);
+      if (!in.inlet.zs_strip.empty()) series_zs_strip_.upload(in.inlet.zs_strip);
       O.series = in.inlet.view();
       O.series.x_sections = series_xs_.ptr;
       O.series.heights = series_h_.ptr;
       O.series.t = series_t_.ptr;
       O.series.zs = series_zs_.ptr;
       O.series.u = series_u_.ptr;
+      O.series.zs_strip = in.inlet.zs_strip.empty() ? nullptr : series_zs_strip_.ptr;
     }
     if (in.has_current) {
       current_z_.upload(in.current.z);
@@ -2196,7 +2198,7 @@ class SolverCuda final : public Solver {
   ObcParams obc_p_;
   std::uint64_t obc_created_ = 0, obc_next_id_ = 0;
   DeviceArray<double> series_xs_, series_h_, series_t_;
-  DeviceArray<float> series_zs_, series_u_, current_z_, current_u_;
+  DeviceArray<float> series_zs_, series_u_, series_zs_strip_, current_z_, current_u_;
   DeviceArray<ObcState> st_t_, st_mid_;  // ObcState at t^n and t^n + dt/2 (device-built)
   DeviceArray<std::uint8_t> act_;        // life-cycle action per slot
   DeviceArray<RefillCandidate> cand_;
