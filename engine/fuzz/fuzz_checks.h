@@ -90,7 +90,8 @@ inline Outcome check_run_config(const std::string& text) {
                           c.domain_xmax, c.domain_zmin, c.domain_zmax, c.rho_min, c.rho_max,
                           c.t_end, c.dt_out, c.inlet_x, c.outlet_x, c.outlet_level,
                           c.obc_det_min, c.damping_x0, c.damping_x1, c.damping_beta,
-                          c.absorption_strip, c.absorption_tau};
+                          c.absorption_strip, c.absorption_tau, c.outlet_strip_end,
+                          c.outlet_absorption_tau};
   for (double v : reals) WCF_FUZZ_REQUIRE(std::isfinite(v), "run.conf: non-finite value accepted");
   WCF_FUZZ_REQUIRE(c.format == "wcf-run 1", "run.conf: format");
   WCF_FUZZ_REQUIRE(!c.particles_file.empty(), "run.conf: empty particles_file");

@@ -107,6 +107,8 @@ inline FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_ou
   c.outlet_absorption = true;
   c.absorption_strip = 0.1;
   c.absorption_tau = 0.05;
+  c.outlet_strip_end = c.outlet_x;  // the strip next to the outlet
+  c.outlet_absorption_tau = c.absorption_tau;
   c.t_end = t_end;
   c.dt_out = dt_out;
   c.threads = 1;

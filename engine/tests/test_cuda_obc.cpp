@@ -70,6 +70,8 @@ Flume make_wave_current_flume() {
   c.outlet_absorption = true;
   c.absorption_strip = 0.3;  // Ws / 2 = 6 dp
   c.absorption_tau = 0.1 * g.length / std::sqrt(c.gravity * d);
+  c.outlet_strip_end = c.outlet_x;  // the strip next to the outlet
+  c.outlet_absorption_tau = c.absorption_tau;
   c.damping = true;
   c.damping_x0 = 1.4;
   c.damping_x1 = 2.0;
@@ -258,6 +260,45 @@ TEST(CudaObc, WaveCurrentFlumeMatchesCpu) {
   EXPECT_LT(d.pos, 2e-5);
   EXPECT_LT(d.vel, 2e-3);
   EXPECT_LT(d.rho, 0.05);
+}
+
+// The same flume with inlet.dat format 2 and the outlet's strip ahead of the outlet (ending at
+// the damping zone's start, 1.4 m, with its own low pass): the strip targets (the theory over
+// each strip, here the inlet's wave a quarter period later and half of it) go through the
+// per-evaluation frame kernel; the Flather corrections and the fields agree as above.
+TEST(CudaObc, StripTargetsAndAnOutletStripAheadMatchCpu) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  f.cfg.outlet_strip_end = f.cfg.damping_x0;
+  f.cfg.outlet_absorption_tau = 0.5;
+  InletSeries& s = f.obc.inlet;
+  const double d = f.cfg.still_water_level;
+  s.strip_width = f.cfg.absorption_strip;
+  s.outlet_strip_end = f.cfg.outlet_strip_end;
+  for (std::size_t r = 0; r < s.t.size(); ++r) {
+    const float later = s.zs[std::min(r + 25, s.t.size() - 1)];
+    s.zs_strip.push_back(later);
+    s.zs_outlet_strip.push_back(float(d + 0.5 * (s.zs[r] - d)));
+  }
+  auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
+  auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
+  for (int i = 0; i < 300; ++i) {
+    const StepReport rc = cpu->step(1.0);
+    const StepReport rg = gpu->step(1.0);
+    ASSERT_FALSE(rc.failed) << rc.instability.describe();
+    ASSERT_FALSE(rg.failed) << rg.instability.describe();
+  }
+  const OpenBoundaryCounters oc = cpu->open_boundary_counters(), og = gpu->open_boundary_counters();
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(og.eta_raw[k], oc.eta_raw[k], 1e-5) << "zone " << k;
+    EXPECT_NEAR(og.du[k], oc.du[k], 1e-4) << "zone " << k;
+  }
+  EXPECT_NE(oc.du[1], 0.0);
+  const Diff dd = compare(cpu->particles(), gpu->particles());
+  std::printf("[cuda obc, strips] max |cpu-gpu|: pos %.3g m, vel %.3g m/s; eta_raw outlet %.4g/%.4g m, "
+              "du outlet %.4g/%.4g m/s\n", dd.pos, dd.vel, oc.eta_raw[1], og.eta_raw[1], oc.du[1], og.du[1]);
+  EXPECT_LT(dd.pos, 2e-5);
+  EXPECT_LT(dd.vel, 2e-3);
 }
 
 // Look-ahead batches (the driver's mode) against one step per call: the same states, counters

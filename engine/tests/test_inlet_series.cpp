@@ -132,6 +132,34 @@ TEST(InletSeries, Format2CarriesTheStripTargetOfTheAbsorbingInlet) {
   expect_error(neg, "case/inlet.dat:12: zs_strip must be > 0");
 }
 
+TEST(InletSeries, Format2MayCarryTheOutletStripTarget) {
+  std::string t = inlet2_text();
+  t.replace(t.find("# columns"), 0, "# outlet_strip_end = 11\n");
+  t.replace(t.find("zs_strip\n"), 9, "zs_strip zs_outlet_strip\n");
+  t.replace(t.find("m/s m\n"), 6, "m/s m m\n");
+  t.replace(t.find("1.45\n"), 5, "1.45 1.52\n");
+  t.replace(t.find("1.55\n"), 5, "1.55 1.48\n");
+  t.replace(t.find("1.65\n"), 5, "1.65 1.50\n");
+  const InletSeries s = parse_inlet_series(t, "inlet.dat");
+  EXPECT_DOUBLE_EQ(s.outlet_strip_end, 11.0);
+  ASSERT_EQ(s.zs_outlet_strip.size(), 3u);
+  const InletFrame f = s.frame_at(0.5);
+  EXPECT_EQ(f.has_strip, 1);
+  EXPECT_EQ(f.has_outlet_strip, 1);
+  EXPECT_NEAR(f.zs_strip, 1.50, 1e-6);
+  EXPECT_NEAR(f.zs_outlet_strip, 1.50, 1e-6);
+  EXPECT_NEAR(outlet_target_level(s.frame_at(1.0), 1.5, 0.0), 1.48 - 1.5, 1e-6);
+  // without the column: the still target
+  EXPECT_NEAR(outlet_target_level(parse_inlet_series(inlet2_text(), "inlet.dat").frame_at(1.0), 1.5, 0.0), 0.0, 0.0);
+  std::string bad = t;
+  bad.replace(bad.find("1.55 1.48"), 9, "1.55 -1.0");
+  expect_error(bad, "case/inlet.dat:14: zs_outlet_strip must be > 0");
+  std::string v1 = t;
+  v1.replace(v1.find("wcf-inlet 2"), 11, "wcf-inlet 1");
+  v1.erase(v1.find("# strip_width"), std::string("# strip_width = 1.6\n").size());
+  expect_error(v1, "key 'outlet_strip_end': not a key of format wcf-inlet 1");
+}
+
 TEST(InletSeries, StripWidthMustBeTheAbsorbingInletsStrip) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("wcf_strip_" + std::to_string(::getpid()));

@@ -1,11 +1,13 @@
 // A short uniform-current flume run on the CPU backend (open inlet and outlet buffers):
 // buffer refilling keeps each buffer's count within one layer, the fluid count is steady,
-// the inflow equals rho U d t, the bookkeeping closes, and nothing goes NaN.
+// the inflow equals rho U d t, the bookkeeping closes, and nothing goes NaN; and the outlet's
+// level strip is where run.conf puts it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "backend/cpu/solver_cpu.h"
+#include "physics/absorbing_boundary.h"
 #include "test_util.h"
 
 using namespace wcf;
@@ -19,12 +21,12 @@ struct Flume {
   int nz = 0;  // particle rows over the depth
 };
 
-// Fluid [0, L] x [0, d] with vx = U, inlet/outlet buffers of 8 layers (written up to the depth
+// Fluid [0, L] x [0, d] (L = 1 m unless given) with vx = U, inlet/outlet buffers of 8 layers (written up to the depth
 // when `write_buffers`, else created by the solver), bed of 5 layers under everything.
-Flume make_flume(double U, bool write_buffers) {
+Flume make_flume(double U, bool write_buffers, double length = 1.0) {
   Flume f;
   test::TankGeometry g;
-  g.length = 1.0;
+  g.length = length;
   g.depth = 0.3;
   g.dp = 0.025;
   RunConfig& c = f.cfg;
@@ -139,7 +141,51 @@ void run_and_check(double U, bool write_buffers, double t_end) {
   EXPECT_GT(solver->removed(), 0u);
 }
 
+// Column height of a strip (physics/absorbing_boundary.h), summed here from the particles.
+double strip_height(const ParticleSet& ps, const AbsorbingStrip& st, double dp) {
+  double w = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.type[i] == kFluid) w += strip_weight(st, ps.x[i]);
+  return strip_column_height(w, dp);
+}
+
 }  // namespace
+
+// The outlet's strip where run.conf puts it (outlet_strip_end ahead of the outlet): the level the
+// solver reports for the outlet is the one of [x_e - Ws, x_e], here 0.7-1.0 m of a 2-m still
+// flume fed at 0.02 m/s by its inlet, not the one next to the outlet.
+TEST(OpenBoundaryRun, OutletLevelIsMeasuredOnTheStripRunConfNames) {
+  Flume f = make_flume(0.0, false, 2.0);
+  f.obc.inlet.u = {0.02f, 0.02f};
+  RunConfig& c = f.cfg;
+  c.outlet_absorption = true;
+  c.absorption_strip = 0.3;  // 12 dp
+  c.outlet_strip_end = 1.0;
+  c.absorption_tau = 0.05;
+  c.outlet_absorption_tau = 0.0;  // no low pass: eta_filtered = eta_raw
+  auto solver = make_cpu_solver(c, f.ps, f.obc);
+  const AbsorbingStrip ahead{1.0, -1.0, 0.3}, next_to_outlet{2.0, -1.0, 0.3};
+  const double h0 = strip_height(solver->particles(), ahead, c.dp);
+  const double h0_out = strip_height(solver->particles(), next_to_outlet, c.dp);
+  double max_diff = 0, max_level = 0;
+  while (solver->time() < 1.0) {
+    const StepReport r = solver->step(1.0 - solver->time());
+    ASSERT_FALSE(r.failed) << r.instability.describe();
+    // the counters hold the level measured before this step, on the particles the step began with:
+    // compare at the next step's start, i.e. measure now and check after the next step
+    const double level = strip_height(solver->particles(), ahead, c.dp) - h0;
+    const StepReport r2 = solver->step(1.0 - solver->time());
+    ASSERT_FALSE(r2.failed);
+    const OpenBoundaryCounters oc = solver->open_boundary_counters();
+    max_diff = std::max(max_diff, std::fabs(oc.eta_raw[1] - level));
+    max_level = std::max(max_level, std::fabs(level));
+    EXPECT_EQ(oc.eta_filtered[1], oc.eta_raw[1]);
+  }
+  EXPECT_GT(max_level, 5e-4);      // the inlet's flow raised the strip
+  EXPECT_LT(max_diff, 1e-3 * max_level + 1e-12) << "outlet level != the strip [0.7, 1.0] m";
+  const double out_level = strip_height(solver->particles(), next_to_outlet, c.dp) - h0_out;
+  EXPECT_GT(std::fabs(out_level - solver->open_boundary_counters().eta_raw[1]), 1e-4);
+}
 
 // 0.25 m/s over 0.4 s: 4 layers cross each interface.
 TEST(OpenBoundaryRun, FollowingCurrentKeepsCountsSteady) { run_and_check(0.25, true, 0.4); }

@@ -58,6 +58,8 @@ outlet_absorption = none
 inlet_absorption = none
 absorption_strip = 0
 absorption_tau = 0
+outlet_strip_end = 0
+outlet_absorption_tau = 0
 probes_file = none
 probe_dt = 0
 wall_guard = 0.1
@@ -100,13 +102,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:52:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:54:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:52:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:54:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -130,7 +132,7 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:52:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:54:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {
@@ -159,13 +161,25 @@ TEST(RunConfig, RejectsAbsorptionStripOutsideItsBounds) {
   t = replace_line(t, "buffer_layers", "buffer_layers = 8");
   t = replace_line(t, "outlet_level", "outlet_level = 0.3");
   t = replace_line(t, "outlet_absorption", "outlet_absorption = flather");
-  // dp = 0.02: the strip must be >= 2 dp = 0.04 and <= (outlet_x - inlet_x) / 2 = 0.5
+  t = replace_line(t, "outlet_strip_end", "outlet_strip_end = 1");
+  // dp = 0.02: the strip must be >= 2 dp = 0.04 and <= (outlet_strip_end - inlet_x) / 2 = 0.5
   const std::string narrow = error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.03"));
   EXPECT_NE(narrow.find("case/run.conf:47: key 'absorption_strip'"), std::string::npos) << narrow;
   EXPECT_NE(narrow.find(">= 2 dp"), std::string::npos) << narrow;
   const std::string wide = error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.6"));
   EXPECT_NE(wide.find("not to overlap"), std::string::npos) << wide;
   EXPECT_EQ(error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.5")), "");
+  // the outlet's strip ending ahead of the outlet (at a damping zone's start) narrows the room
+  const std::string ahead = replace_line(t, "outlet_strip_end", "outlet_strip_end = 0.6");
+  const std::string e = error_of(replace_line(ahead, "absorption_strip", "absorption_strip = 0.5"));
+  EXPECT_NE(e.find("2 absorption_strip <= outlet_strip_end - inlet_x"), std::string::npos) << e;
+  EXPECT_EQ(error_of(replace_line(ahead, "absorption_strip", "absorption_strip = 0.3")), "");
+  const std::string ok = replace_line(t, "absorption_strip", "absorption_strip = 0.3");
+  const std::string past = error_of(replace_line(ok, "outlet_strip_end", "outlet_strip_end = 1.2"));
+  EXPECT_NE(past.find("key 'outlet_strip_end'"), std::string::npos) << past;
+  EXPECT_NE(past.find("outlet_strip_end <= outlet_x"), std::string::npos) << past;
+  const std::string neg = error_of(replace_line(ok, "outlet_absorption_tau", "outlet_absorption_tau = -1"));
+  EXPECT_NE(neg.find("key 'outlet_absorption_tau'"), std::string::npos) << neg;
 }
 
 TEST(RunConfig, FormatRoundTripsEveryKey) {
@@ -182,6 +196,8 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   c.damping_z = true;
   c.outlet_absorption = true;
   c.absorption_strip = 0.1;
+  c.outlet_strip_end = 0.9;
+  c.outlet_absorption_tau = 3;
   c.visc_boundary_factor = 0.25;
   c.wall_guard = 0.3;
   const RunConfig r = parse_run_config(format_run_config(c), "formatted");

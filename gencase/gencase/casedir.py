@@ -140,6 +140,8 @@ def write_sea_files(res: Resolved, outdir: Path, case: ParsedCase | None = None)
             heights=inlet.model_heights(res.inlet_model, ob.inlet_heights, res.still_water_level, dp),
             t_end=cfg.run.t_end,
             strip_width=res.absorption_strip,  # the absorbing inlet's target (docs/engine.md)
+            # an outlet strip ahead of the outlet sees the incident waves: its target is the theory
+            outlet_strip_end=(res.outlet_strip_end if res.outlet_strip_end < cfg.geometry.length else None),
         )
     except ValueError as e:  # theory errors (dispersion, blocking, spectrum, inlet) are ValueErrors
         origin = case.origin(key) if case is not None else None

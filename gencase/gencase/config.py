@@ -103,6 +103,11 @@ class OpenBoundaryConfig:
     inlet_absorption: Absorption = "auto"
     absorption_strip: Optional[float] = None  # [m]; None: the depth, rounded up to an even multiple of dp
     absorption_tau: Optional[float] = None  # [s]; None: 0.1 * length / sqrt(g d) (long-wave transit)
+    # the outlet's strip: its downstream end [m] (None: the outlet, x = length; ahead of the outlet
+    # its target is the theory averaged over it, inlet.dat column zs_outlet_strip) and its
+    # low-pass time constant [s] (None: absorption_tau)
+    outlet_strip_end: Optional[float] = None
+    outlet_absorption_tau: Optional[float] = None
 
 
 @dataclass(frozen=True)

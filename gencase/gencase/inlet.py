@@ -198,6 +198,8 @@ class InletSeries:
     u: FloatArray  # (ns, nh, nt) total horizontal velocity
     strip_width: float = 0.0  # [m]; 0: no strip column (format 1)
     z_strip: FloatArray | None = None  # (nt,) engine frame, d + strip-averaged eta
+    outlet_strip_end: float | None = None  # [m]; None: no outlet-strip column
+    z_outlet_strip: FloatArray | None = None  # (nt,) d + eta averaged over the outlet's strip
 
 
 def strip_weight(q: ArrayLike, width: float) -> FloatArray:
@@ -209,10 +211,11 @@ def strip_weight(q: ArrayLike, width: float) -> FloatArray:
     return np.where((qq > 0.0) & (qq < width), r / (half * half), 0.0)
 
 
-def strip_mean_surface(field: WaveField, t: ArrayLike, width: float,
+def strip_mean_surface(field: WaveField, t: ArrayLike, width: float, x_start: float = 0.0,
                        n_gauss: int = STRIP_GAUSS_POINTS) -> FloatArray:
-    """eta averaged over the strip x in [0, width] (x = 0 the inlet interface, fluid side) with the
-    triangular weight, at times t: Gauss-Legendre on each half, where the weight is linear."""
+    """eta averaged over the strip x in [x_start, x_start + width] (x = 0 the inlet interface; the
+    inlet's strip starts there, the outlet's ends at outlet_strip_end) with the triangular weight,
+    at times t: Gauss-Legendre on each half, where the weight is linear."""
     if not (width > 0.0 and math.isfinite(width)):
         raise InletError(f"strip width must be positive, got {width!r}")
     g, wg = np.polynomial.legendre.leggauss(n_gauss)
@@ -220,14 +223,16 @@ def strip_mean_surface(field: WaveField, t: ArrayLike, width: float,
     xq = np.concatenate([0.5 * half * (g + 1.0), half + 0.5 * half * (g + 1.0)])
     wq = np.concatenate([wg, wg]) * 0.5 * half * strip_weight(xq, width)
     tt = np.asarray(t, dtype=float)
-    eta = field.eta(xq[:, None], tt.reshape(1, -1))
+    eta = field.eta(x_start + xq[:, None], tt.reshape(1, -1))
     return (wq @ eta).reshape(tt.shape)
 
 
 def compute_inlet_series(field: WaveField, x_sections: Sequence[float], heights: Sequence[float],
-                         t_end: float, dt: float | None = None, strip_width: float = 0.0) -> InletSeries:
+                         t_end: float, dt: float | None = None, strip_width: float = 0.0,
+                         outlet_strip_end: float | None = None) -> InletSeries:
     """Evaluate eta and u at the sections and heights for t in [0, t_end]; with strip_width > 0
-    also the strip-averaged surface (strip_mean_surface)."""
+    also the strip-averaged surface (strip_mean_surface) of the inlet's strip and, given
+    outlet_strip_end, of the outlet's [outlet_strip_end - strip_width, outlet_strip_end]."""
     if not (t_end > 0.0 and math.isfinite(t_end)):
         raise InletError(f"t_end must be positive, got {t_end!r}")
     xs = np.asarray(list(x_sections), dtype=float)
@@ -243,8 +248,14 @@ def compute_inlet_series(field: WaveField, x_sections: Sequence[float], heights:
     eta = field.eta(xs[:, None], t[None, :])
     u = field.u(xs[:, None, None], zt[None, :, None], t[None, None, :])
     z_strip = field.depth + strip_mean_surface(field, t, strip_width) if strip_width > 0.0 else None
+    z_out = None
+    if outlet_strip_end is not None:
+        if not strip_width > 0.0:
+            raise InletError("an outlet strip needs strip_width > 0")
+        z_out = field.depth + strip_mean_surface(field, t, strip_width, outlet_strip_end - strip_width)
     return InletSeries(t=t, x_sections=xs, heights=h, z_surface=field.depth + eta, u=u,
-                       strip_width=float(strip_width), z_strip=z_strip)
+                       strip_width=float(strip_width), z_strip=z_strip,
+                       outlet_strip_end=None if z_out is None else float(outlet_strip_end), z_outlet_strip=z_out)
 
 
 # ------------------------------------------------------------------ current profile points
@@ -297,6 +308,10 @@ def format_inlet(series: InletSeries, depth: float) -> str:
     if strip:
         cols.append("zs_strip")
         units.append("m")
+    out_strip = strip and series.z_outlet_strip is not None
+    if out_strip:
+        cols.append("zs_outlet_strip")
+        units.append("m")
     head = [
         f"# format = {INLET_FORMAT if strip else INLET_FORMAT_NO_STRIP}",
         f"# still_water_level = {depth:.10g}",
@@ -307,6 +322,7 @@ def format_inlet(series: InletSeries, depth: float) -> str:
         f"# n_rows = {series.t.size}",
         f"# t_end = {series.t[-1]:.10g}",
         *([f"# strip_width = {series.strip_width:.10g}"] if strip else []),
+        *([f"# outlet_strip_end = {series.outlet_strip_end:.10g}"] if out_strip else []),
         f"# columns = {' '.join(cols)}",
         f"# units = {' '.join(units)}",
     ]
@@ -321,6 +337,9 @@ def format_inlet(series: InletSeries, depth: float) -> str:
             c += 1
     if strip:
         data[:, c] = series.z_strip
+        c += 1
+    if out_strip:
+        data[:, c] = series.z_outlet_strip
     body = "\n".join(" ".join(f"{v:.9e}" for v in row) for row in data)
     return "\n".join(head) + "\n" + body + "\n"
 
@@ -344,18 +363,21 @@ def format_current(profile: CurrentProfile) -> str:
 
 def write_inlet_files(outdir: pathlib.Path, field: WaveField, *, x_sections: Sequence[float],
                       heights: Sequence[float] | None, t_end: float, dt: float | None = None,
-                      strip_width: float = 0.0,
+                      strip_width: float = 0.0, outlet_strip_end: float | None = None,
                       inlet_name: str = "inlet.dat", current_name: str = "current.dat") -> dict[str, pathlib.Path]:
     """Compute and write the inlet series and the current profile into outdir. heights=None picks
-    default_heights(field); strip_width > 0 adds the absorbing inlet's target (format 2).
+    default_heights(field); strip_width > 0 adds the absorbing inlet's target (format 2), and
+    outlet_strip_end that of an outlet strip ahead of the outlet.
     Returns {'inlet': path, 'current': path}. Nothing is written on error."""
     out = pathlib.Path(outdir)
     if not out.is_dir():
         raise InletError(f"{out}: output directory does not exist")
     h = default_heights(field) if heights is None else list(heights)
-    series = compute_inlet_series(field, x_sections, h, t_end, dt, strip_width)
+    series = compute_inlet_series(field, x_sections, h, t_end, dt, strip_width, outlet_strip_end)
     finite = np.all(np.isfinite(series.u)) and np.all(np.isfinite(series.z_surface))
-    if not (finite and (series.z_strip is None or np.all(np.isfinite(series.z_strip)))):
+    for extra in (series.z_strip, series.z_outlet_strip):
+        finite = finite and (extra is None or bool(np.all(np.isfinite(extra))))
+    if not finite:
         raise InletError("inlet series contains non-finite values")  # pragma: no cover
     inlet_text = format_inlet(series, field.depth)
     current_text = format_current(field.current)

@@ -50,6 +50,8 @@ class Resolved:
     inlet_absorption: str = "none"
     absorption_strip: float = 0.0  # [m]
     absorption_tau: float = 0.0  # [s]
+    outlet_strip_end: float = 0.0  # [m]
+    outlet_absorption_tau: float = 0.0  # [s]
     inlet_model: str = "heights"  # open_boundary.inlet_model with "auto" resolved (inlet.resolve_model)
 
 
@@ -267,8 +269,8 @@ def _check_gauges(case: ParsedCase, length: float, height: float) -> None:
             _require(case, key, 0 <= gauge.z <= height, f"gauge z = {gauge.z} is outside [0, {height}]")
 
 
-def _absorption(case: ParsedCase) -> tuple[str, str, float, float]:
-    """Resolved (outlet, inlet, strip, tau) of the absorbing open boundaries (docs/engine.md
+def _absorption(case: ParsedCase) -> tuple[str, str, float, float, float, float]:
+    """Resolved (outlet, inlet, strip, tau, outlet strip end, outlet tau) of the absorbing open boundaries (docs/engine.md
     "Absorbing open boundaries"). A tank has none. "auto": the outlet is flather when the case has
     waves or a current; the inlet is flather when it has a current and no waves (with waves its target
     is the theory averaged over the strip, inlet.dat format 2, but measured on test 8 it does not
@@ -278,7 +280,7 @@ def _absorption(case: ParsedCase) -> tuple[str, str, float, float]:
     cfg = case.config
     ob, g = cfg.open_boundary, cfg.geometry
     if g.kind != "flume":
-        return "none", "none", 0.0, 0.0
+        return "none", "none", 0.0, 0.0, 0.0, 0.0
     waves, current = cfg.waves.kind != "none", cfg.current.kind != "none"
 
     def pick(v: str, auto_on: bool) -> str:
@@ -291,14 +293,21 @@ def _absorption(case: ParsedCase) -> tuple[str, str, float, float]:
         strip = ob.absorption_strip
         _require(case, "open_boundary.absorption_strip", strip >= 2.0 * dp * (1.0 - REL_TOL),
                  f"absorption_strip must be >= 2 dp = {2.0 * dp}")
-    _require(case, "open_boundary.absorption_strip", 2.0 * strip <= length,
-             f"absorption_strip = {strip}: the inlet and outlet strips overlap (2 strip > length {length})")
+    end = length if ob.outlet_strip_end is None else ob.outlet_strip_end
+    _require(case, "open_boundary.outlet_strip_end", end <= length,
+             f"outlet_strip_end = {end}: the outlet's strip must end at or before the outlet (length {length})")
+    _require(case, "open_boundary.absorption_strip", 2.0 * strip <= end,
+             f"absorption_strip = {strip}: the inlet and outlet strips overlap (2 strip > {end}, "
+             "where the outlet's strip ends)")
     if ob.absorption_tau is None:
         tau = 0.1 * length / math.sqrt(cfg.constants.g * d)
     else:
         tau = ob.absorption_tau
         _require(case, "open_boundary.absorption_tau", tau >= 0, "absorption_tau must be >= 0")
-    return pick(ob.outlet_absorption, waves or current), pick(ob.inlet_absorption, current and not waves), strip, tau
+    tau_out = tau if ob.outlet_absorption_tau is None else ob.outlet_absorption_tau
+    _require(case, "open_boundary.outlet_absorption_tau", tau_out >= 0, "outlet_absorption_tau must be >= 0")
+    return (pick(ob.outlet_absorption, waves or current), pick(ob.inlet_absorption, current and not waves),
+            strip, tau, end, tau_out)
 
 
 def resolve(case: ParsedCase) -> Resolved:
@@ -334,7 +343,7 @@ def resolve(case: ParsedCase) -> Resolved:
         estimate = nx_fluid * nz_fluid + n_layers * (nx_tank + 2 * n_layers) + 2 * n_layers * n_wall_rows
     _require(case, "particles.dp", estimate <= C.MAX_PARTICLES,
              f"dp = {dp} gives about {estimate} particles; at most {C.MAX_PARTICLES}")
-    outlet_abs, inlet_abs, strip, tau = _absorption(case)
+    outlet_abs, inlet_abs, strip, tau, strip_end, tau_out = _absorption(case)
     # Every derived number goes into run.conf, whose reader (the engine) rejects non-finite values:
     # a product of large finite inputs that overflows is an error here, at the input that caused it.
     derived = (
@@ -344,6 +353,7 @@ def resolve(case: ParsedCase) -> Resolved:
         ("geometry.height", "the domain box", domain[3]),
         ("open_boundary.absorption_tau", "absorption_tau", tau),
         ("open_boundary.absorption_strip", "absorption_strip", strip),
+        ("open_boundary.outlet_absorption_tau", "outlet_absorption_tau", tau_out),
     )
     for key, what, value in derived:
         _require(case, key, math.isfinite(value) and value >= 0, f"{what} = {value} is not a finite number")
@@ -370,5 +380,7 @@ def resolve(case: ParsedCase) -> Resolved:
         inlet_absorption=inlet_abs,
         absorption_strip=strip,
         absorption_tau=tau,
+        outlet_strip_end=strip_end,
+        outlet_absorption_tau=tau_out,
         inlet_model=resolve_model(cfg.open_boundary.inlet_model, cfg.current.kind),
     )

@@ -19,6 +19,7 @@ KEYS: tuple[str, ...] = (
     "damping_components",
     # absorbing (Flather) open boundaries
     "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau",
+    "outlet_strip_end", "outlet_absorption_tau",
     # section 2.2: in-run probes
     "probes_file", "probe_dt",
 )
@@ -101,6 +102,8 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
         "inlet_absorption": res.inlet_absorption,
         "absorption_strip": _f(res.absorption_strip),
         "absorption_tau": _f(res.absorption_tau),
+        "outlet_strip_end": _f(res.outlet_strip_end),
+        "outlet_absorption_tau": _f(res.outlet_absorption_tau),
         "probes_file": PROBES_FILE if run.probe_dt > 0 else "none",
         "probe_dt": _f(run.probe_dt),
     })

@@ -103,7 +103,8 @@ def _check_resolved(r: Resolved) -> None:
     cfg = r.config
     p, g = cfg.particles, cfg.geometry
     require(_finite(r.c0, r.h, r.surface, r.still_water_level, r.mass, r.rho_min, r.rho_max,
-                    r.absorption_strip, r.absorption_tau, *r.domain), "resolve: non-finite derived value")
+                    r.absorption_strip, r.absorption_tau, r.outlet_strip_end,
+                    r.outlet_absorption_tau, *r.domain), "resolve: non-finite derived value")
     require(r.c0 > 0 and r.h > 0 and r.mass > 0 and p.dp > 0, "resolve: non-positive c0/h/mass/dp")
     require(r.domain[0] < r.domain[1] and r.domain[2] < r.domain[3], "resolve: empty domain box")
     require(1 <= r.n_layers <= 1000 and r.nx_fluid >= 1 and r.nz_fluid >= 1 and r.nx_tank >= 1,

@@ -277,6 +277,37 @@ def test_flume_with_waves_writes_inlet_files(tmp_path, write_case, run_cli):
     assert doc["waves"]["kind"] == "regular" and doc["current"]["surface_velocity"] == 0.1
 
 
+def test_outlet_strip_defaults_and_ahead_of_the_outlet(tmp_path, write_case, run_cli):
+    """The outlet's strip ends at the outlet with the shared low pass unless the case says; ahead of
+    the outlet its target, the theory averaged over it, goes into inlet.dat (docs/engine.md)."""
+    case = write_case(FLUME_WAVES)
+
+    def conf(out: Path) -> dict[str, str]:
+        return dict(l.split(" = ", 1) for l in (out / "run.conf").read_text().splitlines() if " = " in l)
+
+    from gencase.inlet import read_inlet
+
+    c = conf(generate(run_cli, case, tmp_path / "a"))
+    assert float(c["outlet_strip_end"]) == float(c["outlet_x"]) == 0.4
+    assert float(c["outlet_absorption_tau"]) == float(c["absorption_tau"])
+    header, _ = read_inlet(tmp_path / "a" / "inlet.dat")
+    assert "outlet_strip_end" not in header and header["columns"].split()[-1] == "zs_strip"
+    out = generate(run_cli, case, tmp_path / "b", "open_boundary.absorption_strip=0.08",
+                   "open_boundary.outlet_strip_end=0.3", "open_boundary.outlet_absorption_tau=2.5")
+    c = conf(out)
+    assert float(c["outlet_strip_end"]) == 0.3 and float(c["outlet_absorption_tau"]) == 2.5
+    header, data = read_inlet(out / "inlet.dat")
+    assert float(header["outlet_strip_end"]) == 0.3 and header["columns"].split()[-1] == "zs_outlet_strip"
+    assert data.shape[1] == len(header["columns"].split())
+    for bad, what in (("open_boundary.outlet_strip_end=0.5", "must end at or before the outlet"),
+                      ("open_boundary.outlet_strip_end=0.1", "strips overlap"),
+                      ("open_boundary.outlet_absorption_tau=-1", "outlet_absorption_tau must be >= 0")):
+        rc, _, err = run_cli(str(case), str(tmp_path / "bad"), "--set", "open_boundary.absorption_strip=0.08",
+                             "--set", bad)
+        assert rc != 0 and what in err and "open_boundary" in err, err
+        assert not (tmp_path / "bad").exists()
+
+
 def test_theory_error_names_the_element(tmp_path, write_case, run_cli):
     # a strong opposing current blocks these waves (no real wavenumber): reported at <waves>, line 6
     case = write_case(FLUME_WAVES.replace('surface_velocity="0.1"', 'surface_velocity="-3"'))

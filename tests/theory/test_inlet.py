@@ -63,6 +63,10 @@ def test_strip_mean_surface_linear_closed_form(current):
         y = k * width / 4.0
         want = a * (math.sin(y) / y) ** 2 * np.cos(k * width / 2.0 - om * t)
         assert np.allclose(inlet.strip_mean_surface(f, t, width), want, atol=1e-12)
+        # a strip elsewhere (the outlet's, ending at x = 11 m): centred at x_start + W/2
+        x_start = 11.0 - width
+        want = a * (math.sin(y) / y) ** 2 * np.cos(k * (x_start + width / 2.0) - om * t)
+        assert np.allclose(inlet.strip_mean_surface(f, t, width, x_start), want, atol=1e-12)
     with pytest.raises(inlet.InletError):
         inlet.strip_mean_surface(f, t, 0.0)
 
@@ -80,6 +84,14 @@ def test_write_strip_column(tmp_path):
     assert np.allclose(data[:, -1], d + inlet.strip_mean_surface(f, t, width), atol=2e-9)
     # a focused group near its focus varies over the strip: the average is not the buffer's surface
     assert np.max(np.abs(data[:, -1] - data[:, cols.index("zs_2")])) > 1e-3
+    # with an outlet strip ahead of the outlet: its theory, in the last column
+    paths = inlet.write_inlet_files(tmp_path, f, x_sections=xs, heights=None, t_end=20.0, strip_width=width,
+                                    outlet_strip_end=11.0)
+    head, data = inlet.read_inlet(paths["inlet"])
+    cols = head["columns"].split()
+    assert cols[-2:] == ["zs_strip", "zs_outlet_strip"] and float(head["outlet_strip_end"]) == 11.0
+    assert np.allclose(data[:, -1], d + inlet.strip_mean_surface(f, data[:, 0], width, 11.0 - width), atol=2e-9)
+    assert np.max(np.abs(data[:, -1] - d)) > 0.01  # the group passes x = 9.5-11 m before 20 s
 
 
 def test_write_and_read_back(tmp_path):

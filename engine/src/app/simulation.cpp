@@ -311,11 +311,13 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     }
     if (cfg.open_boundaries && (cfg.inlet_absorption || cfg.outlet_absorption)) {
       std::snprintf(buf, sizeof buf,
-                    "absorbing open boundaries (Flather): inlet %s, outlet %s; level strip %g m, "
-                    "low pass tau %g s, sqrt(g/d) = %g 1/s",
+                    "absorbing open boundaries (Flather): inlet %s, outlet %s; level strips %g m "
+                    "wide (the outlet's ends at x = %g m), low pass tau %g s (outlet %g s), "
+                    "sqrt(g/d) = %g 1/s",
                     cfg.inlet_absorption ? "flather" : "none",
                     cfg.outlet_absorption ? "flather" : "none", cfg.absorption_strip,
-                    cfg.absorption_tau, std::sqrt(cfg.gravity / cfg.still_water_level));
+                    cfg.outlet_strip_end, cfg.absorption_tau, cfg.outlet_absorption_tau,
+                    std::sqrt(cfg.gravity / cfg.still_water_level));
       log->message(buf);
     }
     if (!probes.empty()) {

@@ -1,5 +1,6 @@
 #include "core/run_config.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cmath>
@@ -148,6 +149,7 @@ const std::vector<std::string>& run_config_keys() {
       "damping_components",
       // absorbing (Flather) open boundaries
       "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau",
+      "outlet_strip_end", "outlet_absorption_tau",
       // section 2.2: in-run probes
       "probes_file", "probe_dt"};
   return keys;
@@ -292,12 +294,16 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.inlet_absorption = r.choice<bool>("inlet_absorption", absorption);
   c.absorption_strip = r.non_negative("absorption_strip");
   c.absorption_tau = r.non_negative("absorption_tau");
+  c.outlet_strip_end = r.f64("outlet_strip_end");
+  c.outlet_absorption_tau = r.non_negative("outlet_absorption_tau");
   if (c.open_boundaries && (c.outlet_absorption || c.inlet_absorption)) {
     if (!(c.absorption_strip >= 2.0 * c.dp * (1.0 - 1e-9)))
       r.fail("absorption_strip", "expected a strip width >= 2 dp (the level is a weighted particle count)");
-    if (!(2.0 * c.absorption_strip <= c.outlet_x - c.inlet_x))
+    if (!(c.outlet_strip_end <= c.outlet_x + 1e-9 * std::max(1.0, std::fabs(c.outlet_x))))
+      r.fail("outlet_strip_end", "expected the outlet's strip to end at or before the outlet: outlet_strip_end <= outlet_x");
+    if (!(2.0 * c.absorption_strip <= c.outlet_strip_end - c.inlet_x))
       r.fail("absorption_strip",
-             "expected the inlet and outlet strips not to overlap: 2 absorption_strip <= outlet_x - inlet_x");
+             "expected the inlet and outlet strips not to overlap: 2 absorption_strip <= outlet_strip_end - inlet_x");
     if (!(c.still_water_level > 0))
       r.fail("still_water_level", "expected a depth > 0 with absorbing open boundaries (sqrt(g/d))");
   }
@@ -346,6 +352,8 @@ std::string format_run_config(const RunConfig& c) {
     << "\noutlet_absorption = " << (c.outlet_absorption ? "flather" : "none")
     << "\ninlet_absorption = " << (c.inlet_absorption ? "flather" : "none")
     << "\nabsorption_strip = " << c.absorption_strip << "\nabsorption_tau = " << c.absorption_tau
+    << "\noutlet_strip_end = " << c.outlet_strip_end
+    << "\noutlet_absorption_tau = " << c.outlet_absorption_tau
     << "\nprobes_file = " << file_or_none(c.probes_file) << "\nprobe_dt = " << c.probe_dt
     << "\n";
   return f.str();

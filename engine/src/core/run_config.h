@@ -59,6 +59,8 @@ struct RunConfig {
   bool outlet_absorption = false, inlet_absorption = false;
   double absorption_strip = 0;  // width Ws of the level-measuring strip next to a buffer [m]
   double absorption_tau = 0;    // low-pass time constant of the measured level [s] (0: none)
+  double outlet_strip_end = 0;  // downstream end of the outlet's strip [m] (outlet_x: next to it)
+  double outlet_absorption_tau = 0;  // the outlet's low-pass time constant [s] (0: none)
   // In-run probes (formats.md section 2.2; docs/engine.md "Probes").
   std::string probes_file;  // "" when none (no probes)
   double probe_dt = 0;      // sampling interval [s]; 0 exactly when probes_file is none

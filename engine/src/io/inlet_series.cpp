@@ -165,7 +165,7 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
   const std::vector<std::string> keys = {"format", "still_water_level", "n_sections", "x_sections",
                                          "n_heights", "heights", "n_rows", "t_end", "columns",
                                          "units"};
-  const DatFile f = parse_dat(text, source, keys, {"strip_width"});
+  const DatFile f = parse_dat(text, source, keys, {"strip_width", "outlet_strip_end"});
   // format 2 (docs/formats.md section 4) adds strip_width and the last column zs_strip: the
   // theory surface averaged over the absorbing inlet's level strip (the Flather target)
   const std::string& fmt = f.str("format");
@@ -175,6 +175,9 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
     f.fail(f.last_header_line, "missing header key 'strip_width' (format wcf-inlet 2)");
   if (!has_strip && f.header.count("strip_width"))
     f.fail_key("strip_width", "not a key of format wcf-inlet 1 (use wcf-inlet 2)");
+  if (!has_strip && f.header.count("outlet_strip_end"))
+    f.fail_key("outlet_strip_end", "not a key of format wcf-inlet 1 (use wcf-inlet 2)");
+  const bool has_outlet_strip = f.header.count("outlet_strip_end") > 0;
   InletSeries s;
   s.source = source;
   s.still_water_level = f.real("still_water_level");
@@ -202,6 +205,7 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
     s.strip_width = f.real("strip_width");
     if (!(s.strip_width > 0)) f.fail_key("strip_width", "expected a strip width > 0 [m]");
   }
+  if (has_outlet_strip) s.outlet_strip_end = f.real("outlet_strip_end");
   std::vector<std::string> cols = {"t"};
   std::vector<std::string> units = {"s"};
   for (int i = 0; i < s.n_sections; ++i) {
@@ -214,6 +218,10 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
   }
   if (has_strip) {
     cols.push_back("zs_strip");
+    units.push_back("m");
+  }
+  if (has_outlet_strip) {
+    cols.push_back("zs_outlet_strip");
     units.push_back("m");
   }
   check_words(f, "columns", cols);
@@ -249,6 +257,11 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
         f.fail(line, "zs_strip must be > 0 (above the bed) and within float range");
       s.zs_strip.push_back(static_cast<float>(row[c++]));
     }
+    if (has_outlet_strip) {
+      if (!(row[c] > 0 && static_cast<float>(row[c]) > 0 && fits_float(row[c])))
+        f.fail(line, "zs_outlet_strip must be > 0 (above the bed) and within float range");
+      s.zs_outlet_strip.push_back(static_cast<float>(row[c++]));
+    }
   }
   if (std::fabs(s.t.back() - s.t_end) > 1e-6 * std::max(1.0, std::fabs(s.t_end)))
     f.fail_key("t_end", "does not match the time of the last row (" + std::to_string(s.t.back()) + ")");
@@ -270,6 +283,7 @@ InletSeriesView InletSeries::view() const {
   v.zs = zs.data();
   v.u = u.data();
   v.zs_strip = zs_strip.empty() ? nullptr : zs_strip.data();
+  v.zs_outlet_strip = zs_outlet_strip.empty() ? nullptr : zs_outlet_strip.data();
   return v;
 }
 
@@ -352,6 +366,17 @@ OpenBoundaryInputs read_open_boundary_inputs(const RunConfig& cfg, const std::st
                        std::to_string(cfg.absorption_strip) +
                        " m (the inlet's Flather target is the theory averaged over that strip: "
                        "regenerate the case with gencase)");
+    // the same for the outlet's target, where the file has one
+    const double tol_x = 1e-6 * std::max(1.0, std::fabs(cfg.outlet_x));
+    if (cfg.outlet_absorption && !in.inlet.zs_outlet_strip.empty() &&
+        (std::fabs(in.inlet.outlet_strip_end - cfg.outlet_strip_end) > tol_x ||
+         std::fabs(in.inlet.strip_width - cfg.absorption_strip) > 1e-6 * std::max(1.0, cfg.absorption_strip)))
+      throw InputError(in.inlet.source + ": outlet strip [" +
+                       std::to_string(in.inlet.outlet_strip_end - in.inlet.strip_width) + ", " +
+                       std::to_string(in.inlet.outlet_strip_end) + "] m differs from run.conf's [" +
+                       std::to_string(cfg.outlet_strip_end - cfg.absorption_strip) + ", " +
+                       std::to_string(cfg.outlet_strip_end) +
+                       "] m (outlet_strip_end, absorption_strip): regenerate the case with gencase");
   }
   if (!cfg.current_file.empty()) {
     in.current = read_current_profile((dir / cfg.current_file).string());

@@ -26,6 +26,10 @@ struct InletSeries {
   // (engine frame, one per row); empty for format 1
   double strip_width = 0;
   std::vector<float> zs_strip;
+  // format 2, where written: the theory over the outlet's strip [outlet_strip_end - strip_width,
+  // outlet_strip_end] (the outlet's Flather target when that strip lies ahead of the damping zone)
+  double outlet_strip_end = 0;
+  std::vector<float> zs_outlet_strip;
 
   // The series at time `time`: linear in time between rows, the first/last row held outside.
   // (physics/inlet_profile.h inlet_frame_at: the same function the CUDA backend runs).

@@ -37,6 +37,10 @@ struct InletFrame {
   // (the Flather target, physics/absorbing_boundary.h); has_strip = 0 for format 1
   int has_strip = 0;
   float zs_strip = 0.f;
+  // the theory averaged over the outlet's strip where gencase wrote it (the outlet's Flather
+  // target, open_boundary_setup.h outlet_target_level); has_outlet_strip = 0 otherwise
+  int has_outlet_strip = 0;
+  float zs_outlet_strip = 0.f;
 };
 
 // The exact parabola through (z[0], u[0]), (z[1], u[1]), (z[2], u[2]) evaluated at zq, in
@@ -104,7 +108,8 @@ struct InletSeriesView {
   const double* t = nullptr;
   const float* zs = nullptr;
   const float* u = nullptr;
-  const float* zs_strip = nullptr;  // zs_strip[r], or nullptr (format 1)
+  const float* zs_strip = nullptr;         // zs_strip[r], or nullptr (format 1)
+  const float* zs_outlet_strip = nullptr;  // zs_outlet_strip[r], or nullptr (none written)
 };
 
 // Rows bracketing `time` and the weight of the later one: linear between rows, the first/last
@@ -153,21 +158,27 @@ WCF_HD inline void inlet_frame_header(const InletSeriesView& s, InletFrame& fr) 
   for (int i = 0; i < s.n_sections; ++i) fr.x_sections[i] = static_cast<float>(s.x_sections[i]);
   for (int j = 0; j < s.n_heights; ++j) fr.heights[j] = static_cast<float>(s.heights[j]);
   fr.has_strip = s.zs_strip != nullptr;
+  fr.has_outlet_strip = s.zs_outlet_strip != nullptr;
 }
 
 // Number of time-dependent values of a frame: the surfaces, the velocities and, for format 2,
-// the strip surface.
+// the strip surfaces (the inlet's, then the outlet's where written).
 WCF_HD inline int inlet_frame_n_values(const InletSeriesView& s) {
-  return s.n_sections * (1 + s.n_heights) + (s.zs_strip != nullptr ? 1 : 0);
+  return s.n_sections * (1 + s.n_heights) + (s.zs_strip != nullptr ? 1 : 0) +
+         (s.zs_outlet_strip != nullptr ? 1 : 0);
 }
 
 // Value k of a frame, k in [0, inlet_frame_n_values): k < n_sections the surface zs[k], then
-// the velocities u[k - n_sections], last the strip surface (one device thread per value).
+// the velocities u[k - n_sections], last the strip surfaces (one device thread per value).
 WCF_HD inline void inlet_frame_value(const InletSeriesView& s, const InletRowWeight& rw, int k,
                                      InletFrame& fr) {
   const long long ns = s.n_sections, nh = s.n_heights, r0 = rw.r0, r1 = rw.r1;
-  if (k == ns * (1 + nh)) {
-    fr.zs_strip = inlet_lerp(s.zs_strip[r0], s.zs_strip[r1], rw.w);
+  const long long extra = k - ns * (1 + nh);
+  if (extra >= 0) {
+    if (extra == 0 && s.zs_strip != nullptr)
+      fr.zs_strip = inlet_lerp(s.zs_strip[r0], s.zs_strip[r1], rw.w);
+    else
+      fr.zs_outlet_strip = inlet_lerp(s.zs_outlet_strip[r0], s.zs_outlet_strip[r1], rw.w);
     return;
   }
   if (k < ns) {

@@ -4,7 +4,7 @@
 // same ObcState per evaluation with obc_state_fields() + inlet_frame_value().
 //   - obc_state_fields(): every field of ObcState except the inlet frame;
 //   - still_water_frame(): the inlet frame when inlet_file = none (vx = 0, zs = d);
-//   - inlet_target_level(): eta_theory - d of a frame (absorbing inlet: strip average or innermost section);
+//   - inlet_target_level(), outlet_target_level(): the absorbing zones' targets from a frame;
 //   - obc_zones(), setup_open_boundary_particles(): zone geometry and checks, the lattice
 //     column of each buffer completed to its highest surface + 2 dp, buffer particles at or
 //     above the imposed surface moved to the inactive set (the CPU backend's set-up, as
@@ -61,6 +61,15 @@ WCF_HD inline double inlet_target_level(const InletFrame& f, double still_water_
   for (int s = 1; s < f.n_sections; ++s)
     if (f.x_sections[s] > f.x_sections[inner]) inner = s;
   return static_cast<double>(f.zs[inner]) - still_water_level;
+}
+
+// eta_target of the absorbing outlet: the theory averaged over its strip where gencase wrote it
+// (inlet.dat column zs_outlet_strip: a strip ahead of the damping zone sees the incident waves),
+// else `still_target` = outlet_level - d (a strip next to the outlet, where the waves are damped).
+WCF_HD inline double outlet_target_level(const InletFrame& f, double still_water_level,
+                                         double still_target) {
+  if (f.has_outlet_strip) return static_cast<double>(f.zs_outlet_strip) - still_water_level;
+  return still_target;
 }
 
 // The buffer zones of a configuration; throws InputError when W < 2h.

@@ -321,6 +321,12 @@ class SolverCpu final : public Solver {
     return inlet_target_level(obc_in_.inlet.frame_at(t), cfg_.still_water_level);
   }
 
+  double outlet_target_eta(double t) const {
+    const double still = cfg_.outlet_level - cfg_.still_water_level;
+    if (!obc_in_.has_inlet) return still;
+    return outlet_target_level(obc_in_.inlet.frame_at(t), cfg_.still_water_level, still);
+  }
+
   // Column heights of both strips: a reduction of strip_weight over fluid particles.
   void strip_heights(double h[2]) const {
     const Index n = static_cast<Index>(ps_.size());
@@ -345,10 +351,10 @@ class SolverCpu final : public Solver {
     absorbing_ = absorb_[0] || absorb_[1];
     if (!absorbing_) return;
     strips_[0] = AbsorbingStrip{cfg_.inlet_x, 1.0, cfg_.absorption_strip};
-    strips_[1] = AbsorbingStrip{cfg_.outlet_x, -1.0, cfg_.absorption_strip};
+    strips_[1] = AbsorbingStrip{cfg_.outlet_strip_end, -1.0, cfg_.absorption_strip};
     strip_heights(h0_);
     target0_[0] = inlet_target_eta(0.0);
-    target0_[1] = cfg_.outlet_level - cfg_.still_water_level;
+    target0_[1] = outlet_target_eta(0.0);
   }
 
   // Before each step (after the life cycle): measure both levels, low-pass them over the step
@@ -356,14 +362,15 @@ class SolverCpu final : public Solver {
   void update_absorption() {
     double h[2];
     strip_heights(h);
-    const double target[2] = {inlet_target_eta(t_), cfg_.outlet_level - cfg_.still_water_level};
+    const double target[2] = {inlet_target_eta(t_), outlet_target_eta(t_)};
+    const double tau[2] = {cfg_.absorption_tau, cfg_.outlet_absorption_tau};
     for (int k = 0; k < 2; ++k) {
       if (!absorb_[k]) continue;
       // eta - eta_target, with eta = H - H(0) + target(0)
       const double raw = (h[k] - h0_[k]) - (target[k] - target0_[k]);
       counters_.eta_raw[k] = raw;
       counters_.eta_filtered[k] =
-          low_pass(counters_.eta_filtered[k], raw, absorb_dt_, cfg_.absorption_tau);
+          low_pass(counters_.eta_filtered[k], raw, absorb_dt_, tau[k]);
       counters_.du[k] = flather_correction(zones_[k].normal, cfg_.gravity, cfg_.still_water_level,
                                            counters_.eta_filtered[k], 0.0);
     }

@@ -855,7 +855,7 @@ struct ObcParams {
   bool absorb[2] = {false, false};
   AbsorbingStrip strip[2];
   double h0[2] = {0, 0}, target0[2] = {0, 0};
-  double dp = 0, gravity = 0, depth = 0, tau = 0, outlet_target = 0;
+  double dp = 0, gravity = 0, depth = 0, tau[2] = {0, 0}, outlet_target = 0;
 };
 
 // ObcState at t (mid = 0) or t + dt/2 (mid = 1), with the absorbing corrections now in the
@@ -1135,13 +1135,14 @@ __global__ void __launch_bounds__(kStripBlock) absorb_kernel(ObcParams O, const 
   if (threadIdx.x != 0) return;
   const double wsum[2] = {s0[0], s1[0]};
   const double target[2] = {O.has_inlet ? inlet_target_level(st->inlet, O.depth) : 0.0,
-                            O.outlet_target};
+                            O.has_inlet ? outlet_target_level(st->inlet, O.depth, O.outlet_target)
+                                        : O.outlet_target};
   for (int k = 0; k < 2; ++k) {
     if (!O.absorb[k]) continue;
     const double h = strip_column_height(wsum[k], O.dp);
     const double raw = (h - O.h0[k]) - (target[k] - O.target0[k]);
     ctl->eta_raw[k] = raw;
-    ctl->eta_filtered[k] = low_pass(ctl->eta_filtered[k], raw, ctl->absorb_dt, O.tau);
+    ctl->eta_filtered[k] = low_pass(ctl->eta_filtered[k], raw, ctl->absorb_dt, O.tau[k]);
     ctl->du[k] = flather_correction(st->zone[k].normal, O.gravity, O.depth, ctl->eta_filtered[k], 0.0);
   }
   st->absorb_du[0] = static_cast<float>(ctl->du[0]);
@@ -1442,6 +1443,7 @@ class SolverCuda final : public Solver {
       series_zs_.upload(in.inlet.zs);
       series_u_.upload(in.inlet.u);
       if (!in.inlet.zs_strip.empty()) series_zs_strip_.upload(in.inlet.zs_strip);
+      if (!in.inlet.zs_outlet_strip.empty()) series_zs_outlet_strip_.upload(in.inlet.zs_outlet_strip);
       O.series = in.inlet.view();
       O.series.x_sections = series_xs_.ptr;
       O.series.heights = series_h_.ptr;
@@ -1449,6 +1451,7 @@ class SolverCuda final : public Solver {
       O.series.zs = series_zs_.ptr;
       O.series.u = series_u_.ptr;
       O.series.zs_strip = in.inlet.zs_strip.empty() ? nullptr : series_zs_strip_.ptr;
+      O.series.zs_outlet_strip = in.inlet.zs_outlet_strip.empty() ? nullptr : series_zs_outlet_strip_.ptr;
     }
     if (in.has_current) {
       current_z_.upload(in.current.z);
@@ -1468,14 +1471,17 @@ class SolverCuda final : public Solver {
     O.dp = cfg.dp;
     O.gravity = cfg.gravity;
     O.depth = cfg.still_water_level;
-    O.tau = cfg.absorption_tau;
+    O.tau[0] = cfg.absorption_tau;
+    O.tau[1] = cfg.outlet_absorption_tau;
     O.outlet_target = cfg.outlet_level - cfg.still_water_level;
     if (absorbing_) {
       O.strip[0] = AbsorbingStrip{cfg.inlet_x, 1.0, cfg.absorption_strip};
-      O.strip[1] = AbsorbingStrip{cfg.outlet_x, -1.0, cfg.absorption_strip};
+      O.strip[1] = AbsorbingStrip{cfg.outlet_strip_end, -1.0, cfg.absorption_strip};
       strip_heights_host(ps_, O.strip, cfg.dp, O.h0);
-      O.target0[0] = in.has_inlet ? inlet_target_level(in.inlet.frame_at(0.0), cfg.still_water_level) : 0.0;
-      O.target0[1] = O.outlet_target;
+      const InletFrame f0 = in.has_inlet ? in.inlet.frame_at(0.0) : InletFrame{};
+      O.target0[0] = in.has_inlet ? inlet_target_level(f0, cfg.still_water_level) : 0.0;
+      O.target0[1] = in.has_inlet ? outlet_target_level(f0, cfg.still_water_level, O.outlet_target)
+                                  : O.outlet_target;
     }
     obc_created_ = su.created;
     obc_next_id_ = su.next_id;
@@ -2198,7 +2204,7 @@ class SolverCuda final : public Solver {
   ObcParams obc_p_;
   std::uint64_t obc_created_ = 0, obc_next_id_ = 0;
   DeviceArray<double> series_xs_, series_h_, series_t_;
-  DeviceArray<float> series_zs_, series_u_, series_zs_strip_, current_z_, current_u_;
+  DeviceArray<float> series_zs_, series_u_, series_zs_strip_, series_zs_outlet_strip_, current_z_, current_u_;
   DeviceArray<ObcState> st_t_, st_mid_;  // ObcState at t^n and t^n + dt/2 (device-built)
   DeviceArray<std::uint8_t> act_;        // life-cycle action per slot
   DeviceArray<RefillCandidate> cand_;
