@@ -35,7 +35,7 @@ from postproc.snapshot import list_snapshots, read_snapshot, write_snapshot
 from integration_lib import CASES, gencase, run_engine
 
 SHIFT = 220.0
-X_KEYS = ("domain_xmin", "domain_xmax", "inlet_x", "outlet_x", "damping_x0", "damping_x1")
+X_KEYS = ("domain_xmin", "domain_xmax", "inlet_x", "outlet_x", "outlet_strip_end", "damping_x0", "damping_x1")
 STATIONS = np.array([4.0, 8.0, 12.0])
 H = 0.1  # wave height of cases/regular_linear_wave.xml
 T_END = 0.6
