@@ -183,6 +183,18 @@ TEST(InletSeries, StripWidthMustBeTheAbsorbingInletsStrip) {
   }
   cfg.absorption_strip = 1.6;
   EXPECT_NEAR(read_open_boundary_inputs(cfg, dir.string()).inlet.zs_strip[2], 1.65, 1e-6);
+  // an outlet strip ahead of the outlet needs its target column, which this file lacks
+  cfg.outlet_absorption = true;
+  cfg.outlet_x = 22;
+  cfg.outlet_strip_end = 22;
+  EXPECT_NO_THROW(read_open_boundary_inputs(cfg, dir.string()));
+  cfg.outlet_strip_end = 11;
+  try {
+    read_open_boundary_inputs(cfg, dir.string());
+    ADD_FAILURE() << "no error for an outlet strip ahead of the outlet without zs_outlet_strip";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inlet.dat: no zs_outlet_strip column"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -11,8 +11,9 @@
 - reconstruct(): that profile-from-heights rule (1: constant, 2: straight line, 3: exact parabola,
   >= 4: piecewise linear, held constant outside the end heights), used for the error study.
 - sample_interval(): the time step of the series (linear interpolation in time; rule below).
-- strip_mean_surface(): the theory surface averaged over the absorbing inlet's level strip with the
-  engine's triangular weight (the inlet Flather target; engine/src/physics/absorbing_boundary.h).
+- strip_mean_surface(): the theory surface averaged over a level strip with the engine's triangular
+  weight: the absorbing inlet's target and, for a strip ahead of the outlet, the outlet's
+  (engine/src/physics/absorbing_boundary.h).
 - write_inlet_files(): writes `inlet.dat` (format wcf-inlet 2, or 1 without a strip) and
   `current.dat` (wcf-current 1), both described in docs/formats.md sections 4 and 5. Everything is validated and computed before
   anything is written; files appear complete (temporary name, then rename).

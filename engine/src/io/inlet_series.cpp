@@ -366,8 +366,15 @@ OpenBoundaryInputs read_open_boundary_inputs(const RunConfig& cfg, const std::st
                        std::to_string(cfg.absorption_strip) +
                        " m (the inlet's Flather target is the theory averaged over that strip: "
                        "regenerate the case with gencase)");
-    // the same for the outlet's target, where the file has one
+    // the same for the outlet's target, where the file has one; a strip ahead of the outlet
+    // needs one (the incident waves pass it; the still level is its target only next to the outlet)
     const double tol_x = 1e-6 * std::max(1.0, std::fabs(cfg.outlet_x));
+    if (cfg.outlet_absorption && cfg.outlet_strip_end < cfg.outlet_x - tol_x &&
+        in.inlet.zs_outlet_strip.empty())
+      throw InputError(in.inlet.source + ": no zs_outlet_strip column, but run.conf's outlet strip "
+                       "ends ahead of the outlet (outlet_strip_end " + std::to_string(cfg.outlet_strip_end) +
+                       " m < outlet_x " + std::to_string(cfg.outlet_x) +
+                       " m), where its target is the theory over it: regenerate the case with gencase");
     if (cfg.outlet_absorption && !in.inlet.zs_outlet_strip.empty() &&
         (std::fabs(in.inlet.outlet_strip_end - cfg.outlet_strip_end) > tol_x ||
          std::fabs(in.inlet.strip_width - cfg.absorption_strip) > 1e-6 * std::max(1.0, cfg.absorption_strip)))

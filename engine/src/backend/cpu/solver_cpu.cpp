@@ -316,15 +316,17 @@ class SolverCpu final : public Solver {
   // (physics/absorbing_boundary.h; docs/engine.md "Absorbing open boundaries")
 
   // Inlet target level eta_theory - d (innermost section of the series).
-  double inlet_target_eta(double t) const {
-    if (!obc_in_.has_inlet) return 0.0;
-    return inlet_target_level(obc_in_.inlet.frame_at(t), cfg_.still_water_level);
-  }
-
-  double outlet_target_eta(double t) const {
+  // Targets of both absorbing zones at t, from one inlet frame (physics/open_boundary_setup.h).
+  void absorption_targets(double t, double target[2]) const {
     const double still = cfg_.outlet_level - cfg_.still_water_level;
-    if (!obc_in_.has_inlet) return still;
-    return outlet_target_level(obc_in_.inlet.frame_at(t), cfg_.still_water_level, still);
+    if (!obc_in_.has_inlet) {
+      target[0] = 0.0;
+      target[1] = still;
+      return;
+    }
+    const InletFrame f = obc_in_.inlet.frame_at(t);
+    target[0] = inlet_target_level(f, cfg_.still_water_level);
+    target[1] = outlet_target_level(f, cfg_.still_water_level, still);
   }
 
   // Column heights of both strips: a reduction of strip_weight over fluid particles.
@@ -353,8 +355,7 @@ class SolverCpu final : public Solver {
     strips_[0] = AbsorbingStrip{cfg_.inlet_x, 1.0, cfg_.absorption_strip};
     strips_[1] = AbsorbingStrip{cfg_.outlet_strip_end, -1.0, cfg_.absorption_strip};
     strip_heights(h0_);
-    target0_[0] = inlet_target_eta(0.0);
-    target0_[1] = outlet_target_eta(0.0);
+    absorption_targets(0.0, target0_);
   }
 
   // Before each step (after the life cycle): measure both levels, low-pass them over the step
@@ -362,7 +363,8 @@ class SolverCpu final : public Solver {
   void update_absorption() {
     double h[2];
     strip_heights(h);
-    const double target[2] = {inlet_target_eta(t_), outlet_target_eta(t_)};
+    double target[2];
+    absorption_targets(t_, target);
     const double tau[2] = {cfg_.absorption_tau, cfg_.outlet_absorption_tau};
     for (int k = 0; k < 2; ++k) {
       if (!absorb_[k]) continue;
