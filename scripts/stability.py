@@ -12,8 +12,10 @@ from out/log.csv), wall time and steps.
   scripts/stability blocking [--case test12] [--sign -1] bisect the current at which gencase refuses
 
 Scales: ``device`` (the paper's dp 0.02 m and durations, 10x the paper's 32 s for the long run: a
-script for the 16-core device machine or a workstation) and ``small`` (coarse, short: the same ladders
-at dp 0.1 m, 1-2 s, a few minutes on 2 cores). The CI-size checks are tests/stability/.
+script for the 16-core device machine or a workstation), ``small`` (coarse, short: the same ladders
+at dp 0.1 m with the focus moved to 4 s and runs of 5 s, ~100 s a point on one core; the group does not
+focus that early) and ``focus`` (dp 0.1 m, the paper's focus at 16 s, runs to 18 s: ~6 min a point on
+one core). The CI-size checks are tests/stability/.
 """
 from __future__ import annotations
 
@@ -167,7 +169,9 @@ def run_point(pt: LadderPoint, work: Path, engine: Path, threads: int | None = N
         o.status, o.rc = "refused", g.returncode
         o.message = (g.stderr.strip().splitlines() or [""])[-1]
         return o
-    argv = ([str(engine), str(case_dir)] + (["--threads", str(threads)] if threads else [])
+    # no progress lines: the last line of the output is then the engine's own end (finished at
+    # ..., or the instability), which becomes the point's message
+    argv = ([str(engine), str(case_dir), "--progress", "0"] + (["--threads", str(threads)] if threads else [])
             + (["--backend", backend] if backend else []))
     t0 = time.time()
     try:
@@ -215,12 +219,16 @@ def _flume_dp(dp: float, length: float) -> tuple[str, str]:
 
 
 def ladders(scale: str = "device") -> dict[str, list[LadderPoint]]:
-    """The ladder of each axis. device: the paper's resolution and durations; small: coarse and short."""
+    """The ladder of each axis. device: the paper's resolution and durations; small: coarse and short
+    (the focus moved to 4 s: the group's slow high-frequency components have not arrived, so it does
+    not focus); focus: coarse (dp 0.1 m) with the paper's focus at 16 s and the run to 18 s, so the
+    group does focus (the steepness and opposing ladders mean something at a workstation's cost)."""
     dev = scale == "device"
+    paper_focus = scale in ("device", "focus")
     dp = 0.02 if dev else 0.1
-    to = 590.0 if dev else 300.0
-    t_past_focus = 18.0  # the focus at 16 s and the 2 s after it (breaking)
-    short = ("run.t_end=18", "run.dt_out=0.1") if dev else ("waves.t_focus=4", "run.t_end=5", "run.dt_out=0.1")
+    to = 590.0 if dev else (900.0 if paper_focus else 300.0)
+    short = (("run.t_end=18", "run.dt_out=0.1") if paper_focus  # the focus at 16 s and 2 s after it
+             else ("waves.t_focus=4", "run.t_end=5", "run.dt_out=0.1"))
     flume = _flume_dp(dp, 22.0)
     lad: dict[str, list[LadderPoint]] = {}
     # steep focused waves up to and past breaking (Miche limit H_b = 1.055 m for T_p = 3 s, d = 1.5 m)
@@ -311,7 +319,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = p.add_subparsers(dest="cmd", required=True)
     for name in ("list", "run"):
         s = sub.add_parser(name)
-        s.add_argument("--scale", choices=("device", "small"), default="device")
+        s.add_argument("--scale", choices=("device", "small", "focus"), default="device")
         s.add_argument("--axes", help="comma-separated: steepness, opposing, coarse, low_c0, cfl, long (default all)")
         s.add_argument("--match", help="only the points whose label contains this text")
         if name == "run":
