@@ -169,8 +169,8 @@ def run_point(pt: LadderPoint, work: Path, engine: Path, threads: int | None = N
         o.status, o.rc = "refused", g.returncode
         o.message = (g.stderr.strip().splitlines() or [""])[-1]
         return o
-    # no progress lines: the last line of the output is then the engine's own end (finished at
-    # ..., or the instability), which becomes the point's message
+    # no progress lines: the point's message is then the engine's last line of output, i.e. the
+    # instability or error (empty for a run that ends normally: "finished at" goes to run.log)
     argv = ([str(engine), str(case_dir), "--progress", "0"] + (["--threads", str(threads)] if threads else [])
             + (["--backend", backend] if backend else []))
     t0 = time.time()

@@ -215,7 +215,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         if f"{comp}_profile" in res:
             _write_csv(res[f"{comp}_profile"], out / f"{comp}_profile.csv")
     p = res["protocol"]
-    extra = {"inlet_x": res.get("inlet_x"),
+    extra = {"inlet_x": res.get("inlet_x"), "eta_level_offset_m": res["eta_level_offset_m"],
              "eta_profile_time": res["eta_profile"].attrs.get("time") if "eta_profile" in res else None,
              "u_profile_time": res["u_profile"].attrs.get("time") if "u_profile" in res else None,
              "w_profile_time": res["w_profile"].attrs.get("time") if "w_profile" in res else None}
@@ -224,9 +224,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
     where = (f"eta at x = {p.eta_x} m over [{p.eta_window[0]}, {p.eta_window[1]}] s"
              + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
                 if p.profile_x is not None else ""))
-    _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz",
+    _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz", "rmse_eta_level_removed",
                                                   "rmse_eta_stream_function") if q in res},
                   "RMSE against the case theory (Eqs. 33-35)", where
+                  + f"; rmse_eta_level_removed: Eq. 33 with the window's mean level offset"
+                    f" ({1e3 * res['eta_level_offset_m']:+.2f} mm) taken out (a diagnostic, no paper value)"
                   + ("; rmse_eta_stream_function: Eq. 33 against the stream-function wave of the same"
                      " H and T" if "rmse_eta_stream_function" in res else ""))
     print(f"wrote {out}")

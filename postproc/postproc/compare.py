@@ -42,7 +42,7 @@ import pandas as pd
 
 from .gauges import FluidCloud, SurfaceMethod, surface_profile, velocity_at_points
 from .reference import CaseReference, load_reference, stream_function_eta
-from .rmse import rmse_eta, rmse_profile
+from .rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile
 from .runconf import KernelParams, read_run_conf
 from .snapshot import list_snapshots, read_snapshot
 
@@ -309,7 +309,9 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
         series["eta_stream_function"] = sf(protocol.eta_x, series["time"].to_numpy())
     w = window(series, *protocol.eta_window)
     out: dict = {"protocol": protocol, "eta_series": series,
-                 "rmse_eta": rmse_eta(w["eta"], w["eta_theory"])}
+                 "rmse_eta": rmse_eta(w["eta"], w["eta_theory"]),
+                 "rmse_eta_level_removed": rmse_eta_level_removed(w["eta"], w["eta_theory"]),
+                 "eta_level_offset_m": eta_level_offset(w["eta"], w["eta_theory"])}
     if sf is not None:
         out["rmse_eta_stream_function"] = rmse_eta(w["eta"], w["eta_stream_function"])
     if vel is not None:

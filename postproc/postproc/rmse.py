@@ -41,6 +41,21 @@ def rmse_eta(measured: ArrayLike, theory: ArrayLike) -> float:
     return float(np.sqrt(np.mean((m - t) ** 2)) / peak)
 
 
+def eta_level_offset(measured: ArrayLike, theory: ArrayLike) -> float:
+    """Mean of (measured - theory) over the window [m]: the mean water level the series stands at
+    against the theory (mass gained or lost by the flume shows here first)."""
+    m, t = _checked(measured, theory, "mean level offset of eta")
+    return float(np.mean(m - t))
+
+
+def rmse_eta_level_removed(measured: ArrayLike, theory: ArrayLike) -> float:
+    """Eq. 33 after the window-mean offset is taken out of the measurement: what RMSE(eta) is left
+    besides the mean level (a diagnostic beside the paper's measure, never instead of it). Since
+    the offset is the mean of the difference, RMSE^2 = RMSE_removed^2 + (offset / peak)^2."""
+    m, t = _checked(measured, theory, "RMSE(eta) with the mean level removed")
+    return rmse_eta(m - float(np.mean(m - t)), t)
+
+
 def rmse_profile(measured: ArrayLike, theory: ArrayLike, theory_max_abs: float) -> float:
     """Eqs. 34-35: RMSE of a velocity profile at one time over max_{j,t} |theory|."""
     m, t = _checked(measured, theory, "RMSE(v), Eqs. 34-35")

@@ -68,6 +68,8 @@ def test_summary_collects_rmse_and_runs(tiny):
     assert {r["quantity"] for r in wave} == set(rmse) and "rmse_eta" in rmse
     # a regular wave on still water is also measured against the stream-function wave
     assert "rmse_eta_stream_function" in rmse
+    # and with its mean level taken out (a diagnostic: never above Eq. 33's own value)
+    assert 0 <= float(rmse["rmse_eta_level_removed"]["this_code"]) <= float(rmse["rmse_eta"]["this_code"])
     for r in wave:
         src = rmse[r["quantity"]]
         assert float(r["this_code"]) == pytest.approx(float(src["this_code"]), rel=1e-4)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from postproc.rmse import rmse_eta, rmse_profile
+from postproc.rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -27,6 +27,23 @@ def test_rmse_eta_of_a_phase_error_matches_closed_form() -> None:
     a, w, e = 0.05, math.pi, 0.1
     got = rmse_eta(a * np.cos(w * t + e), a * np.cos(w * t))
     assert got == pytest.approx(math.sqrt(2) * abs(math.sin(e / 2)), rel=1e-6)
+
+
+def test_level_removed_rmse_takes_out_the_mean_offset_only() -> None:
+    # a phase error e plus a level offset c over whole periods: the offset is c, the level-removed
+    # RMSE is the phase error's closed form, and the two add in quadrature to Eq. 33's value
+    t = np.linspace(0, 20, 200001)[:-1]
+    a, w, e, c = 0.05, math.pi, 0.1, -0.004
+    theory = a * np.cos(w * t)
+    measured = a * np.cos(w * t + e) + c
+    assert eta_level_offset(measured, theory) == pytest.approx(c, abs=1e-12)
+    removed = rmse_eta_level_removed(measured, theory)
+    assert removed == pytest.approx(math.sqrt(2) * abs(math.sin(e / 2)), rel=1e-6)
+    assert rmse_eta(measured, theory) ** 2 == pytest.approx(removed ** 2 + (c / a) ** 2, rel=1e-9)
+    # an offset alone is removed entirely; a NaN is still an error
+    assert rmse_eta_level_removed(theory + 0.003, theory) == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="not finite"):
+        rmse_eta_level_removed([0.0, np.nan, 0.01], [0.0, 0.01, 0.02])
 
 
 def test_rmse_profile_normalises_by_the_maximum_over_all_time() -> None:
