@@ -269,14 +269,24 @@ def _check_gauges(case: ParsedCase, length: float, height: float) -> None:
             _require(case, key, 0 <= gauge.z <= height, f"gauge z = {gauge.z} is outside [0, {height}]")
 
 
-def _absorption(case: ParsedCase) -> tuple[str, str, float, float, float, float]:
+def wave_period(w: C.WaveSpec) -> float:
+    """The period that characterises a sea state [s]: the regular wave's period, else the peak period."""
+    return float(w.period if w.kind == "regular" else w.tp)
+
+
+def _absorption(case: ParsedCase, damping_x0: Optional[float]) -> tuple[str, str, float, float, float, float]:
     """Resolved (outlet, inlet, strip, tau, outlet strip end, outlet tau) of the absorbing open boundaries (docs/engine.md
     "Absorbing open boundaries"). A tank has none. "auto": the outlet is flather when the case has
     waves or a current; the inlet is flather when it has a current and no waves (with waves its target
     is the theory averaged over the strip, inlet.dat format 2, but measured on test 8 it does not
     cure the mass balance: docs/engine.md "Defaults"). Strip default: the depth rounded up to an even multiple of dp (at least
     4 dp; an even multiple makes the triangular weight sum exactly per lattice row); tau default:
-    0.1 of the long-wave transit time L / sqrt(g d)."""
+    0.1 of the long-wave transit time L / sqrt(g d). The outlet's strip: next to the outlet, except
+    for waves on a current with a vertical-only damping zone (damping_x0: its start, None without
+    one), where it ends at the zone's start and its low pass is the wave period (the outlet then
+    sees the working section's level: at dp 0.02 on tests 9 and 10 the fluid balance closed from
+    +73 / -108 kg/m to -18 / -4 kg/m and RMSE(eta) fell from 0.098 / 0.118 to 0.055 / 0.061,
+    docs/validation.md)."""
     cfg = case.config
     ob, g = cfg.open_boundary, cfg.geometry
     if g.kind != "flume":
@@ -293,7 +303,13 @@ def _absorption(case: ParsedCase) -> tuple[str, str, float, float, float, float]
         strip = ob.absorption_strip
         _require(case, "open_boundary.absorption_strip", strip >= 2.0 * dp * (1.0 - REL_TOL),
                  f"absorption_strip must be >= 2 dp = {2.0 * dp}")
-    end = length if ob.outlet_strip_end is None else ob.outlet_strip_end
+    outlet_abs = pick(ob.outlet_absorption, waves or current)
+    ahead = (outlet_abs == "flather" and waves and current and damping_x0 is not None
+             and cfg.damping.components == "z" and 2.0 * strip <= damping_x0 < length)
+    if ob.outlet_strip_end is not None:
+        end = ob.outlet_strip_end
+    else:
+        end = damping_x0 if ahead else length
     _require(case, "open_boundary.outlet_strip_end", end <= length,
              f"outlet_strip_end = {end}: the outlet's strip must end at or before the outlet (length {length})")
     _require(case, "open_boundary.absorption_strip", 2.0 * strip <= end,
@@ -304,10 +320,12 @@ def _absorption(case: ParsedCase) -> tuple[str, str, float, float, float, float]
     else:
         tau = ob.absorption_tau
         _require(case, "open_boundary.absorption_tau", tau >= 0, "absorption_tau must be >= 0")
-    tau_out = tau if ob.outlet_absorption_tau is None else ob.outlet_absorption_tau
+    if ob.outlet_absorption_tau is not None:
+        tau_out = ob.outlet_absorption_tau
+    else:
+        tau_out = wave_period(cfg.waves) if (ahead and ob.outlet_strip_end is None) else tau
     _require(case, "open_boundary.outlet_absorption_tau", tau_out >= 0, "outlet_absorption_tau must be >= 0")
-    return (pick(ob.outlet_absorption, waves or current), pick(ob.inlet_absorption, current and not waves),
-            strip, tau, end, tau_out)
+    return (outlet_abs, pick(ob.inlet_absorption, current and not waves), strip, tau, end, tau_out)
 
 
 def resolve(case: ParsedCase) -> Resolved:
@@ -343,7 +361,7 @@ def resolve(case: ParsedCase) -> Resolved:
         estimate = nx_fluid * nz_fluid + n_layers * (nx_tank + 2 * n_layers) + 2 * n_layers * n_wall_rows
     _require(case, "particles.dp", estimate <= C.MAX_PARTICLES,
              f"dp = {dp} gives about {estimate} particles; at most {C.MAX_PARTICLES}")
-    outlet_abs, inlet_abs, strip, tau, strip_end, tau_out = _absorption(case)
+    outlet_abs, inlet_abs, strip, tau, strip_end, tau_out = _absorption(case, x0 if cfg.damping.enabled else None)
     # Every derived number goes into run.conf, whose reader (the engine) rejects non-finite values:
     # a product of large finite inputs that overflows is an error here, at the input that caused it.
     derived = (

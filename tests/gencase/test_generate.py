@@ -308,6 +308,38 @@ def test_outlet_strip_defaults_and_ahead_of_the_outlet(tmp_path, write_case, run
         assert not (tmp_path / "bad").exists()
 
 
+def test_outlet_strip_moves_ahead_of_a_vertical_only_damping_zone_with_waves_on_a_current(
+        tmp_path, write_case, run_cli):
+    """Waves on a current with a vertical-only damping zone: by default the outlet's strip ends at
+    the zone's start and its low pass is the wave period (docs/engine.md "Defaults"); a zone that
+    damps both components, a case without current, or the user's own strip end keep the strip at
+    the outlet or where the user put it, with the shared low pass."""
+    damped = FLUME_WAVES.replace("<run ", '<damping x0="0.24" x1="0.4" beta="300" components="z"/>\n  <run ')
+    assert damped != FLUME_WAVES
+
+    def conf(xml: str, name: str, *sets: str) -> dict[str, str]:
+        out = generate(run_cli, write_case(xml), tmp_path / name, "open_boundary.absorption_strip=0.08", *sets)
+        return dict(l.split(" = ", 1) for l in (out / "run.conf").read_text().splitlines() if " = " in l)
+
+    c = conf(damped, "ahead")
+    assert float(c["outlet_strip_end"]) == pytest.approx(0.24) and float(c["damping_x0"]) == pytest.approx(0.24)
+    assert float(c["outlet_absorption_tau"]) == pytest.approx(1.0)  # the regular wave's period
+    from gencase.inlet import read_inlet
+
+    header, _ = read_inlet(tmp_path / "ahead" / "inlet.dat")
+    assert float(header["outlet_strip_end"]) == pytest.approx(0.24)
+    assert header["columns"].split()[-1] == "zs_outlet_strip"
+    for name, xml, sets in (("xz", damped.replace('components="z"', 'components="xz"'), ()),
+                            ("nocur", damped.replace('<current kind="uniform" surface_velocity="0.1"/>', ""), ())):
+        c = conf(xml, name, *sets)
+        assert float(c["outlet_strip_end"]) == float(c["outlet_x"]) == 0.4, name
+        assert float(c["outlet_absorption_tau"]) == float(c["absorption_tau"]), name
+    c = conf(damped, "user", "open_boundary.outlet_strip_end=0.3")
+    assert float(c["outlet_strip_end"]) == 0.3 and float(c["outlet_absorption_tau"]) == float(c["absorption_tau"])
+    c = conf(damped, "user_tau", "open_boundary.outlet_absorption_tau=0.7")
+    assert float(c["outlet_strip_end"]) == pytest.approx(0.24) and float(c["outlet_absorption_tau"]) == 0.7
+
+
 def test_theory_error_names_the_element(tmp_path, write_case, run_cli):
     # a strong opposing current blocks these waves (no real wavenumber): reported at <waves>, line 6
     case = write_case(FLUME_WAVES.replace('surface_velocity="0.1"', 'surface_velocity="-3"'))
