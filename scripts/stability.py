@@ -80,7 +80,7 @@ class Outcome:
     level_drift_m: float | None = None  # change of the mean water level V / L over the run [m]
     max_level_excursion_m: float | None = None  # max |V(t)/L - V(0)/L| over log.csv rows [m]
     balance_residual: float | None = None  # (M(t)-M(0) - net mass in through the boundaries) / M(0)
-    mass_through: float | None = None  # mass that entered at the inlet + left at the outlet [kg/m]
+    mass_through: float | None = None  # mass through the open boundaries, (all in + all out) / 2 [kg/m]
     case_dir: str = ""
     overrides: str = ""
 
@@ -132,7 +132,9 @@ def mass_balance(case_dir: Path) -> dict:
     return {"volume_drift": float((v[-1] - v[0]) / v[0]), "level_drift_m": float(lvl[-1] - lvl[0]),
             # the engine's bookkeeping: M(t) - M(0) = what entered - what left through both boundaries
             "balance_residual": float((m[-1] - m[0] - net_in) / m[0]),
-            "mass_through": float(log["mass_in_inlet"].iloc[-1] + log["mass_out_outlet"].iloc[-1]),
+            # either direction: an opposing current enters at the outlet and leaves at the inlet
+            "mass_through": 0.5 * sum(float(log[c].iloc[-1]) for c in ("mass_in_inlet", "mass_out_inlet",
+                                                                       "mass_in_outlet", "mass_out_outlet")),
             "max_level_excursion_m": float(abs(lvl - lvl[0]).max()), "t_reached": float(log["time"].iloc[-1]),
             "steps": int(log["step"].iloc[-1]),
             "particles": int(log[["n_fluid", "n_boundary", "n_inlet", "n_outlet"]].iloc[0].sum())}
