@@ -52,8 +52,16 @@ def shifted_copy(src: Path, dst: Path, shift: float) -> None:
         lines.append(line)
     (dst / "run.conf").write_text("\n".join(lines) + "\n")
     for f in src.iterdir():
-        if f.is_file() and f.name not in ("run.conf", "particles.bin"):
+        if f.is_file() and f.name not in ("run.conf", "particles.bin", "inlet.dat"):
             (dst / f.name).write_bytes(f.read_bytes())
+    if (src / "inlet.dat").exists():  # its one x coordinate: the end of an outlet strip ahead of the outlet
+        text = []
+        for line in (src / "inlet.dat").read_text().splitlines():
+            key, sep, value = line.partition("=")
+            if sep and key.strip() == "# outlet_strip_end":
+                line = f"# outlet_strip_end = {float(value) + shift!r}"
+            text.append(line)
+        (dst / "inlet.dat").write_text("\n".join(text) + "\n")
     snap = read_snapshot(src / "particles.bin")
     fields = {name: np.array(values) for name, values in snap.fields.items()}
     fields["x"] = fields["x"] + shift

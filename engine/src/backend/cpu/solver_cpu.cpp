@@ -355,7 +355,12 @@ class SolverCpu final : public Solver {
     strips_[0] = AbsorbingStrip{cfg_.inlet_x, 1.0, cfg_.absorption_strip};
     strips_[1] = AbsorbingStrip{cfg_.outlet_strip_end, -1.0, cfg_.absorption_strip};
     strip_heights(h0_);
-    absorption_targets(0.0, target0_);
+    // The flume starts at rest: H(0) is the still level whatever the theory has over the strip at
+    // t = 0 (a regular wave fills the theory's flume from t = 0), so the reference target is 0.
+    // (Taking the theory's eta_target(0) biased a strip ahead of the outlet by that value for the
+    // whole run: -4 cm and a reversed outlet flow under a regular wave, tests/integration/
+    // test_inlet_reversal.py.)
+    target0_[0] = target0_[1] = 0.0;
   }
 
   // Before each step (after the life cycle): measure both levels, low-pass them over the step
@@ -368,7 +373,7 @@ class SolverCpu final : public Solver {
     const double tau[2] = {cfg_.absorption_tau, cfg_.outlet_absorption_tau};
     for (int k = 0; k < 2; ++k) {
       if (!absorb_[k]) continue;
-      // eta - eta_target, with eta = H - H(0) + target(0)
+      // eta - eta_target, with eta = H - H(0) (+ target0 = 0: the still level at t = 0)
       const double raw = (h[k] - h0_[k]) - (target[k] - target0_[k]);
       counters_.eta_raw[k] = raw;
       counters_.eta_filtered[k] =

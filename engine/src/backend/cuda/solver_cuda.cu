@@ -1478,10 +1478,8 @@ class SolverCuda final : public Solver {
       O.strip[0] = AbsorbingStrip{cfg.inlet_x, 1.0, cfg.absorption_strip};
       O.strip[1] = AbsorbingStrip{cfg.outlet_strip_end, -1.0, cfg.absorption_strip};
       strip_heights_host(ps_, O.strip, cfg.dp, O.h0);
-      const InletFrame f0 = in.has_inlet ? in.inlet.frame_at(0.0) : InletFrame{};
-      O.target0[0] = in.has_inlet ? inlet_target_level(f0, cfg.still_water_level) : 0.0;
-      O.target0[1] = in.has_inlet ? outlet_target_level(f0, cfg.still_water_level, O.outlet_target)
-                                  : O.outlet_target;
+      // the flume starts at rest: H(0) is the still level (the CPU's setup_absorption says why)
+      O.target0[0] = O.target0[1] = 0.0;
     }
     obc_created_ = su.created;
     obc_next_id_ = su.next_id;
