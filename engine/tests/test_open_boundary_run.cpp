@@ -187,6 +187,32 @@ TEST(OpenBoundaryRun, OutletLevelIsMeasuredOnTheStripRunConfNames) {
   EXPECT_GT(std::fabs(out_level - solver->open_boundary_counters().eta_raw[1]), 1e-4);
 }
 
+// The flume starts at rest, at the still level, whatever the theory says over the strip at t = 0:
+// a theory target 2 cm above the still level over an outlet strip ahead of the outlet is a
+// mismatch of -2 cm from the first step (the earlier reference, the target's own value at t = 0,
+// read 0 here and biased the level by the theory's t = 0 value for the whole run).
+TEST(OpenBoundaryRun, StripLevelIsReferredToTheStillLevelNotTheTheoryAtTimeZero) {
+  Flume f = make_flume(0.0, false, 2.0);
+  RunConfig& c = f.cfg;
+  c.outlet_absorption = true;
+  c.absorption_strip = 0.3;  // 12 dp
+  c.outlet_strip_end = 1.0;
+  c.absorption_tau = 0.05;
+  c.outlet_absorption_tau = 0.0;  // no low pass: eta_filtered = eta_raw
+  InletSeries& s = f.obc.inlet;
+  const double d = s.still_water_level, up = 0.02;
+  s.strip_width = 0.3;
+  s.zs_strip = {float(d), float(d)};
+  s.outlet_strip_end = 1.0;
+  s.zs_outlet_strip = {float(d + up), float(d + up)};
+  auto solver = make_cpu_solver(c, f.ps, f.obc);
+  const StepReport r = solver->step(1.0);
+  ASSERT_FALSE(r.failed) << r.instability.describe();
+  const OpenBoundaryCounters oc = solver->open_boundary_counters();
+  EXPECT_NEAR(oc.eta_raw[1], -up, 1e-6) << "the strip's level against a target 2 cm up, at rest";
+  EXPECT_LT(oc.du[1], 0.0);  // at rest and below the target: the outlet lets fluid in
+}
+
 // 0.25 m/s over 0.4 s: 4 layers cross each interface.
 TEST(OpenBoundaryRun, FollowingCurrentKeepsCountsSteady) { run_and_check(0.25, true, 0.4); }
 
