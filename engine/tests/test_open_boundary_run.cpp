@@ -154,15 +154,23 @@ double strip_height(const ParticleSet& ps, const AbsorbingStrip& st, double dp) 
 // The outlet's strip where run.conf puts it (outlet_strip_end ahead of the outlet): the level the
 // solver reports for the outlet is the one of [x_e - Ws, x_e], here 0.7-1.0 m of a 2-m still
 // flume fed at 0.02 m/s by its inlet, not the one next to the outlet.
-TEST(OpenBoundaryRun, OutletLevelIsMeasuredOnTheStripRunConfNames) {
+// A 2-m still flume whose absorbing outlet measures its level on [0.7, 1.0] m, ahead of it, with
+// no low pass (eta_filtered = eta_raw).
+static Flume flume_with_outlet_strip_ahead() {
   Flume f = make_flume(0.0, false, 2.0);
-  f.obc.inlet.u = {0.02f, 0.02f};
   RunConfig& c = f.cfg;
   c.outlet_absorption = true;
   c.absorption_strip = 0.3;  // 12 dp
   c.outlet_strip_end = 1.0;
   c.absorption_tau = 0.05;
-  c.outlet_absorption_tau = 0.0;  // no low pass: eta_filtered = eta_raw
+  c.outlet_absorption_tau = 0.0;
+  return f;
+}
+
+TEST(OpenBoundaryRun, OutletLevelIsMeasuredOnTheStripRunConfNames) {
+  Flume f = flume_with_outlet_strip_ahead();
+  f.obc.inlet.u = {0.02f, 0.02f};
+  const RunConfig& c = f.cfg;
   auto solver = make_cpu_solver(c, f.ps, f.obc);
   const AbsorbingStrip ahead{1.0, -1.0, 0.3}, next_to_outlet{2.0, -1.0, 0.3};
   const double h0 = strip_height(solver->particles(), ahead, c.dp);
@@ -192,20 +200,14 @@ TEST(OpenBoundaryRun, OutletLevelIsMeasuredOnTheStripRunConfNames) {
 // mismatch of -2 cm from the first step (the earlier reference, the target's own value at t = 0,
 // read 0 here and biased the level by the theory's t = 0 value for the whole run).
 TEST(OpenBoundaryRun, StripLevelIsReferredToTheStillLevelNotTheTheoryAtTimeZero) {
-  Flume f = make_flume(0.0, false, 2.0);
-  RunConfig& c = f.cfg;
-  c.outlet_absorption = true;
-  c.absorption_strip = 0.3;  // 12 dp
-  c.outlet_strip_end = 1.0;
-  c.absorption_tau = 0.05;
-  c.outlet_absorption_tau = 0.0;  // no low pass: eta_filtered = eta_raw
+  Flume f = flume_with_outlet_strip_ahead();
   InletSeries& s = f.obc.inlet;
   const double d = s.still_water_level, up = 0.02;
   s.strip_width = 0.3;
   s.zs_strip = {float(d), float(d)};
   s.outlet_strip_end = 1.0;
   s.zs_outlet_strip = {float(d + up), float(d + up)};
-  auto solver = make_cpu_solver(c, f.ps, f.obc);
+  auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
   const StepReport r = solver->step(1.0);
   ASSERT_FALSE(r.failed) << r.instability.describe();
   const OpenBoundaryCounters oc = solver->open_boundary_counters();
