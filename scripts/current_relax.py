@@ -9,7 +9,7 @@ the 1-D column
 
 from u(z, 0) = U_c(z), the case's target, which the theory holds fixed. This script integrates
 that column (finite volumes, explicit) for a case directory: nu from run.conf (alpha h c0 / 8, or
---nu), U_c from current.dat, and prints u - U_c [mm/s] at chosen heights and times. Compare with
+--nu), U_c from the current file run.conf names (current.dat), and prints u - U_c [mm/s] at chosen heights and times. Compare with
 the SPH's row means (postproc residual --x0 3 --x1 8 ..., averaged over x): where they agree the
 profile's error is the numerical viscosity, not the inlet or the boundaries (docs/validation.md,
 "The sheared currents' profile").
@@ -98,7 +98,10 @@ def main(argv: list[str] | None = None) -> int:
     case = args.case_dir
     try:
         conf = read_run_conf(case / "run.conf")
-        zc, uc = read_current(case / "current.dat")
+        current_file = conf.get_str("current_file") if conf.has("current_file") else "none"
+        if current_file == "none":
+            raise ValueError(f"{case / 'run.conf'}: the case has no current (current_file = none)")
+        zc, uc = read_current(case / current_file)
         depth = conf.get_float("still_water_level")
         nu = args.nu if args.nu is not None else artificial_viscosity(
             conf.get_float("visc_alpha"), conf.get_float("h"), conf.get_float("c0"))

@@ -6,7 +6,7 @@ what is the lattice's doing by starting the same case from a perturbed one. It r
 CASE_DIR/particles.bin in place (atomically): every fluid particle (type 0) moves by independent
 uniform offsets in [-a dp, a dp] in x and z (a fresh draw where the new z would leave
 [dp/4, still level - dp/4]), its vx re-set to the case's current U_c at the new height
-(current.dat; unchanged where the case has none); density, boundaries and buffers are untouched.
+(the current file run.conf names; unchanged where the case has none); density, boundaries and buffers are untouched.
 
   .venv/bin/python scripts/jitter_particles.py CASE_DIR --amplitude 0.03 [--seed 1]
 """
@@ -67,9 +67,9 @@ def main(argv: list[str] | None = None) -> int:
         fluid = fields["type"] == FLUID
         x, z = jitter(fields["x"][fluid], fields["z"][fluid], dp, args.amplitude, level,
                       np.random.default_rng(args.seed))
-        current = case / "current.dat"
-        if conf.has("current_file") and conf.get_str("current_file") != "none" and current.is_file():
-            table = np.loadtxt(current, comments="#", ndmin=2)
+        current_file = conf.get_str("current_file") if conf.has("current_file") else "none"
+        if current_file != "none":
+            table = np.loadtxt(case / current_file, comments="#", ndmin=2)
             fields["vx"][fluid] = np.interp(np.minimum(z, level), table[:, 0], table[:, 1])
     except (OSError, ValueError, KeyError) as e:
         print(f"jitter_particles: {e}", file=sys.stderr)

@@ -68,7 +68,8 @@ def test_bad_arguments_are_refused():
 
 def test_cli_reads_a_case_directory(tmp_path, capsys):
     (tmp_path / "run.conf").write_text(
-        "format = wcf-run 1\nstill_water_level = 1.5\nvisc_alpha = 0.01\nh = 0.1\nc0 = 40.0\n")
+        "format = wcf-run 1\nstill_water_level = 1.5\nvisc_alpha = 0.01\nh = 0.1\nc0 = 40.0\n"
+        "current_file = current.dat\n")
     zc = np.linspace(0.0, D, 9)
     np.savetxt(tmp_path / "current.dat", np.c_[zc, US * zc / D], header="format = wcf-current 1")
     out = tmp_path / "relax.csv"
@@ -87,3 +88,11 @@ def test_cli_reads_a_case_directory(tmp_path, capsys):
 def test_cli_names_a_missing_file(tmp_path, capsys):
     assert R.main([str(tmp_path), "--times", "1"]) == 2
     assert "run.conf" in capsys.readouterr().err
+
+
+def test_cli_refuses_a_case_without_current(tmp_path, capsys):
+    (tmp_path / "run.conf").write_text(
+        "format = wcf-run 1\nstill_water_level = 1.5\nvisc_alpha = 0.01\nh = 0.1\nc0 = 40.0\n"
+        "current_file = none\n")
+    assert R.main([str(tmp_path), "--times", "1"]) == 2
+    assert "no current" in capsys.readouterr().err
