@@ -91,6 +91,7 @@ def case_json(case: ParsedCase, res: Resolved, ps: ParticleSet, extra_files: lis
                 "inlet": ps.count(2),
                 "outlet": ps.count(3),
             },
+            "packing": ps.packing,
         },
         "flume": {
             "kind": g.kind,

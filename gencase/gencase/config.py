@@ -24,6 +24,7 @@ DampingComponents = Literal["xz", "z", "x"]
 Absorption = Literal["auto", "flather", "none"]
 InletModel = Literal["auto", "heights", "exact"]
 GaugeKind = Literal["eta", "velocity"]
+StartKind = Literal["lattice", "packed"]
 
 #: Field names of the particle format (docs/formats.md section 1); valid entries of run.output_fields.
 SNAPSHOT_FIELDS: tuple[str, ...] = ("id", "type", "x", "z", "vx", "vz", "rho", "p", "gx", "gz")
@@ -51,6 +52,10 @@ class ParticlesConfig:
     dp: float = 0.0  # particle spacing [m]; required (> 0)
     coefh: float = 1.5  # the paper's value
     boundary_layers: Optional[int] = None  # None: ceil(2 h / dp), full kernel support (5 for coefh 1.5)
+    # the fluid's start: "lattice" (cell centres) or "packed" (jittered, then packed to an even
+    # non-lattice arrangement, gencase.packing; flume and tank only)
+    start: StartKind = "lattice"
+    seed: int = 1  # random seed of the packed start's jitter (the same seed, the same particles)
 
 
 @dataclass(frozen=True)

@@ -4,14 +4,17 @@ Fluid particles sit at lattice cell centres x = (i + 1/2) dp, z = (j + 1/2) dp, 
 exactly L*d and the first layer is dp/2 from every interface. Boundary particles continue the same
 lattice beyond the interfaces (z = -(k + 1/2) dp below the bed, x = -(k + 1/2) dp and L + (k + 1/2) dp
 beyond the walls, corners filled). Buffer particles of a flume continue it beyond x = 0 (inlet) and
-x = L (outlet) over the water depth.
+x = L (outlet) over the water depth. With particles start="packed" the fluid of a flume or tank is then
+packed off the lattice (gencase.packing), the boundaries and buffers staying on it.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
+from gencase.packing import pack
 from gencase.resolve import Resolved
 
 FLUID, BOUNDARY, INLET, OUTLET = 0, 1, 2, 3
@@ -29,6 +32,7 @@ class ParticleSet:
     vz: np.ndarray  # float32
     gx: np.ndarray  # float32 (mDBC ghost offset; 0 for non-boundary particles)
     gz: np.ndarray  # float32
+    packing: Optional[dict[str, float]] = None  # how the packed start went (None: lattice start)
 
     @property
     def n(self) -> int:
@@ -116,6 +120,15 @@ def generate(res: Resolved) -> ParticleSet:
         parts_x.append(bx)
         parts_z.append(bz)
         types.append(np.full(bx.size, BOUNDARY, np.uint8))
+    packing = None
+    if cfg.particles.start == "packed":
+        top = res.nz_fluid * dp
+        packed = pack(fx, fz, np.concatenate(parts_x[1:]), np.concatenate(parts_z[1:]), dp, res.h,
+                      (0.0, res.nx_fluid * dp, 0.0, top), seed=cfg.particles.seed)
+        parts_x[0], parts_z[0] = packed.x, packed.z
+        packing = {"iterations": packed.iterations, "grad_rms_start": packed.grad_rms_start,
+                   "grad_rms": packed.grad_rms, "grad_max": packed.grad_max,
+                   "min_spacing_dp": packed.min_spacing}
     x = np.concatenate(parts_x)
     z = np.concatenate(parts_z)
     ptype = np.concatenate(types)
@@ -135,4 +148,5 @@ def generate(res: Resolved) -> ParticleSet:
         vz=zeros.copy(),
         gx=gx.astype(np.float32),
         gz=gz.astype(np.float32),
+        packing=packing,
     )

@@ -110,6 +110,9 @@ def _check_constants_physics(case: ParsedCase) -> None:
     if p.boundary_layers is not None:
         _require(case, "particles.boundary_layers", 1 <= p.boundary_layers <= 100,
                  "boundary_layers must be between 1 and 100")
+    _require(case, "particles.seed", 0 <= p.seed < 2**32, "seed must be between 0 and 2^32 - 1")
+    _require(case, "particles.start", p.start == "lattice" or case.config.geometry.kind != "dambreak",
+             "start=\"packed\" is for a flume or a tank: a dam-break column has free sides to mirror")
     _require(case, "physics.visc_alpha", ph.visc_alpha >= 0, "visc_alpha must be >= 0")
     _require(case, "physics.visc_boundary_factor", ph.visc_boundary_factor >= 0,
              "visc_boundary_factor must be >= 0")
