@@ -1,22 +1,23 @@
-"""A quiet start off the lattice: fluid particles packed to an even, non-lattice arrangement.
+"""A start off the lattice: fluid particles packed to an even, non-lattice arrangement (an experiment).
 
 gencase puts the fluid on a square lattice. A sheared current started from it grows a slow band
 from the bed (rows sliding over rows; docs/validation.md, "Sheared currents: a band from the lattice
 start"), and a random jitter that removes the band starts the flume with pressure noise of its own.
-Packing removes both: the lattice is jittered, then every fluid particle is moved down the gradient of
-the kernel-sum concentration
+Packing is meant to remove both: the lattice is jittered, then every fluid particle is moved down the
+gradient of the kernel-sum concentration
 
     C_a = sum_b V_b W(r_a - r_b, h),   V_b = dp^2,   W the quintic Wendland kernel (paper Eq. 3),
 
     dr_a = -kappa h^2 grad C_a,   grad C_a = sum_b V_b grad_a W_ab,
 
 until grad C is small everywhere (the shifting step of Lind et al. 2012 iterated without a flow).
-grad C is the zeroth-moment error of the SPH gradient: with it near zero the hydrostatic pressure of
-the start is balanced particle by particle, so the flume starts quiet. The boundary, inlet and
+grad C is the zeroth-moment error of the SPH gradient. The engine's pressure term multiplies what is
+left of it by the hydrostatic pressure, so the packed start is not as quiet as the lattice (measured:
+docs/validation.md, "The packed start"; the lattice stays gencase's default). The boundary, inlet and
 outlet particles stay on their lattice and act as fixed neighbours; the free surface is closed by
-the mirror images of the fluid across it, so the surface layer is packed as the interior is. A
+the mirror images of all particles across it, so the surface layer is packed as the interior is. A
 particle is kept dp/4 inside its box (0 <= x <= L, 0 <= z <= d). Pure functions of arrays, no global
-random state: the same seed gives the same particles (docs/particles.md, "The start").
+random state: the same seed gives the same particles (docs/case-format.md, "Packed start").
 """
 from __future__ import annotations
 
