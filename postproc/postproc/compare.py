@@ -82,14 +82,20 @@ def mid_domain(doc: dict) -> float:
     """Half of the measured region: the flume before its damping zone (or the whole flume)."""
     flume = doc["flume"]
     end = flume["damping"]["x0"] if flume.get("damping") else flume["length"]
-    return 0.5 * (flume.get("x_inlet", 0.0) + end)
+    return 0.5 * (_x_start(flume) + end)
 
 
 def measured_region(doc: dict) -> tuple[float, float]:
     """(start, end) of the flume before its damping zone (the paper's 0-11 m or 0-12 m)."""
     flume = doc["flume"]
     end = flume["damping"]["x0"] if flume.get("damping") else flume["length"]
-    return float(flume.get("x_inlet", 0.0)), float(end)
+    return _x_start(flume), float(end)
+
+
+def _x_start(flume: dict) -> float:
+    """The inlet interface of a flume; 0 (the left wall) for a tank, whose case.json has x_inlet null."""
+    x = flume.get("x_inlet")
+    return 0.0 if x is None else float(x)
 
 
 def paper_protocol(doc: dict) -> Protocol:

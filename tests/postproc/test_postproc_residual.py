@@ -41,3 +41,36 @@ def test_grid_is_checked() -> None:
     assert pts.shape == (9, 2)
     with pytest.raises(ValueError, match="residual grid"):
         grid_points(0.0, 1.0, 0.0, 0.1, 0.3, 0.1)
+
+
+def test_residual_of_a_tank_is_its_velocity(tmp_path: Path) -> None:
+    """A tank has no inlet (case.json x_inlet null) and no theory: the grid runs from the left wall
+    and the residual is the measured velocity itself."""
+    import subprocess
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from postproc_testlib import fluid_fields
+    from postproc.snapshot import write_snapshot
+
+    root = Path(__file__).resolve().parents[2]
+    case = tmp_path / "still"
+    subprocess.run([str(Path(sys.executable).parent / "gencase"), str(root / "cases" / "still_water.xml"),
+                    str(case)], check=True, capture_output=True)
+    dp, length, depth = 0.02, 2.0, 0.5  # cases/still_water.xml
+    i, j = np.meshgrid(np.arange(round(length / dp)), np.arange(round(depth / dp)), indexing="ij")
+    x, z = (i.ravel() + 0.5) * dp, (j.ravel() + 0.5) * dp
+    (case / "out").mkdir()
+    write_snapshot(case / "out" / "snap_00000.bin",
+                   fluid_fields(x, z, np.full(x.size, 0.004), np.full(x.size, -0.002), rho=1000.0),
+                   time=1.0, step=0)
+    out = tmp_path / "res.csv"
+    assert postproc_main(["residual", str(case), "--times", "1", "--dx", "0.25", "--dz", "0.1",
+                          "--out", str(out)]) == 0
+    df = pd.read_csv(out)
+    assert df["x"].min() > 0.0 and df["x"].max() <= length
+    assert np.all(df["u_theory"] == 0.0) and np.all(df["w_theory"] == 0.0)
+    interior = df[(df["z"] > 0.1) & (df["x"] > 0.1) & (df["x"] < length - 0.1)]
+    assert len(interior) > 10
+    np.testing.assert_allclose(interior["du"], 0.004, atol=1e-4)
+    np.testing.assert_allclose(interior["dw"], -0.002, atol=1e-4)
