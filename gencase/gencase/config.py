@@ -53,7 +53,8 @@ class ParticlesConfig:
     coefh: float = 1.5  # the paper's value
     boundary_layers: Optional[int] = None  # None: ceil(2 h / dp), full kernel support (5 for coefh 1.5)
     # the fluid's start: "lattice" (cell centres) or "packed" (jittered, then packed to an even
-    # non-lattice arrangement, gencase.packing; flume and tank only)
+    # non-lattice arrangement, gencase.packing; flume and tank only; an experiment, measured worse
+    # than the lattice on the validation cases: docs/validation.md "The packed start")
     start: StartKind = "lattice"
     seed: int = 1  # random seed of the packed start's jitter (the same seed, the same particles)
 
