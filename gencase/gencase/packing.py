@@ -114,14 +114,15 @@ def pack(
     ``box`` = (x0, x1, z0, z1): particles stay dp/4 inside it; the top z1 is the free surface that
     closes the support by mirror images. Each step moves a particle by -kappa h^2 grad C, at most
     ``max_step`` dp; it stops when the rms of h |grad C| is below ``tol`` or after ``iterations``.
-    Fixed particles further than 2h from the box are ignored.
+    Fixed particles further than 2h from the box, or above its top, are ignored.
     """
     x0, x1, z0, z1 = box
     rng = np.random.default_rng(seed)
     m = dp / 4.0
     px = np.clip(x + rng.uniform(-jitter * dp, jitter * dp, x.size), x0 + m, x1 - m)
     pz = np.clip(z + rng.uniform(-jitter * dp, jitter * dp, z.size), z0 + m, z1 - m)
-    near = (fixed_x > x0 - 2 * h) & (fixed_x < x1 + 2 * h) & (fixed_z > z0 - 2 * h) & (fixed_z < z1 + 2 * h)
+    # fixed particles above the surface (a tank's walls) are left out: the mirror stands for them
+    near = (fixed_x > x0 - 2 * h) & (fixed_x < x1 + 2 * h) & (fixed_z > z0 - 2 * h) & (fixed_z < z1)
     fx, fz = fixed_x[near], fixed_z[near]
     skin = 0.5 * dp
     nb = _Neighbours(px, pz, fx, fz, h, z1, skin)

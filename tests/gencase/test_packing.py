@@ -149,3 +149,25 @@ def test_bad_start_names_the_attribute(tmp_path, write_case, run_cli):
                          str(tmp_path / "bad"))
     assert rc != 0
     assert "start" in err and "case.xml:3" in err
+
+
+def test_packed_tank_case(tmp_path, write_case, run_cli):
+    """A tank's walls rise above the surface; the packing leaves those out (the mirror stands for
+    them), so the fluid next to the walls is packed as the interior is."""
+    from gencase_testlib import MINIMAL
+
+    rc, _, err = run_cli(str(write_case(MINIMAL.replace('<particles dp="0.02"/>',
+                                                        '<particles dp="0.02" start="packed"/>'))),
+                         str(tmp_path / "tank"))
+    assert rc == 0, err
+    doc = json.loads((tmp_path / "tank" / "case.json").read_text())
+    assert doc["derived"]["packing"]["grad_rms"] < 5e-4
+    assert doc["derived"]["packing"]["min_spacing_dp"] > 0.75
+    snap = read_snapshot(tmp_path / "tank" / "particles.bin").fields
+    x, z = snap["x"][snap["type"] == 0], snap["z"][snap["type"] == 0]
+    assert x.size == 200 and x.min() >= 0.005 - 1e-12 and x.max() <= 0.395 + 1e-12 and z.max() <= 0.195 + 1e-12
+
+
+def test_seed_out_of_range_is_refused(tmp_path, write_case, run_cli):
+    rc, _, err = run_cli(str(write_case(FLUME.replace('seed="5"', 'seed="-1"'))), str(tmp_path / "s"))
+    assert rc != 0 and "seed" in err
