@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     fields["x"][fluid] = x
     fields["z"][fluid] = z
-    write_snapshot(path, fields, time=snap.time, step=snap.step)
+    write_snapshot(path, fields, time=snap.time, step=snap.step, particle_file=True)
     print(f"jitter_particles: {int(fluid.sum())} fluid particles of {path} moved by up to "
           f"{args.amplitude} dp (seed {args.seed})")
     return 0

@@ -214,7 +214,7 @@ inline Outcome check_snapshot(const std::string& bytes, const std::string& scrat
   }
   Snapshot s;
   try {
-    s = read_snapshot(scratch);
+    s = read_snapshot(scratch, 1000.0);
   } catch (const InputError&) {
     return Outcome::rejected;
   }
@@ -229,7 +229,7 @@ inline Outcome check_snapshot(const std::string& bytes, const std::string& scrat
   WCF_FUZZ_REQUIRE(u64(72) == bytes.size(), "snapshot: file_bytes differs from the size");
   const ParticleSet& p = s.particles;
   WCF_FUZZ_REQUIRE(p.id.size() == n && p.type.size() == n && p.x.size() == n && p.z.size() == n &&
-                       p.vx.size() == n && p.vz.size() == n && p.rho.size() == n &&
+                       p.vx.size() == n && p.vz.size() == n && p.rho_dev.size() == n &&
                        p.gx.size() == n && p.gz.size() == n,
                    "snapshot: array sizes");
   WCF_FUZZ_REQUIRE(s.p.empty() || s.p.size() == n, "snapshot: pressure size");

@@ -30,13 +30,13 @@ struct PhysicsFixture {
     p.resize(ps.size());
     c.resize(ps.size());
     for (std::size_t i = 0; i < ps.size(); ++i) {
-      p[i] = ph.eos.pressure(ps.rho[i]);
-      c[i] = ph.eos.sound_speed(ps.rho[i]);
+      p[i] = ph.eos.pressure_from_dev(ps.rho_dev[i]);
+      c[i] = ph.eos.sound_speed_from_dev(ps.rho_dev[i]);
     }
   }
   ParticleView view() const {
     return ParticleView{ps.type.data(), ps.x.data(), ps.z.data(), ps.vx.data(), ps.vz.data(),
-                        ps.rho.data(),  p.data(),    c.data(),    ps.gx.data(), ps.gz.data()};
+                        ps.rho_dev.data(), p.data(),    c.data(),    ps.gx.data(), ps.gz.data()};
   }
   InteractionResult fluid(std::uint32_t a) const {
     return interact_fluid(a, view(), cells.view(), ph);

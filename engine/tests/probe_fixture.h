@@ -54,7 +54,7 @@ inline std::filesystem::path probe_tank(const std::string& name, double t_end, d
   const ParticleSet ps = test::still_water_tank(c, g);
   spit(dir / "run.conf", format_run_config(c));
   write_snapshot((dir / "particles.bin").string(), ps, nullptr,
-                 {"id", "type", "x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
+                 {"id", "type", "x", "z", "vx", "vz", "rho", "gx", "gz"}, test::kRho0, 0.0, 0);
   spit(dir / "probes.csv", "name,kind,x,z\nmid,eta,0.2,\nv,velocity,0.2,0.1\n");
   return dir;
 }

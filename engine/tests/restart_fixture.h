@@ -58,7 +58,7 @@ inline void expect_same(const ParticleSet& a, const ParticleSet& b, const std::s
   EXPECT_EQ(a.z, b.z) << who;
   EXPECT_EQ(a.vx, b.vx) << who;
   EXPECT_EQ(a.vz, b.vz) << who;
-  EXPECT_EQ(a.rho, b.rho) << who;
+  EXPECT_EQ(a.rho_dev, b.rho_dev) << who;
   EXPECT_EQ(a.gx, b.gx) << who;
   EXPECT_EQ(a.gz, b.gz) << who;
 }
@@ -119,17 +119,17 @@ inline FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_ou
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
     }
   for (int k = 0; k < nl; ++k)
     for (int i = -nb; i < nx + nb; ++i) {
       const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z), 0.f,
+      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z), 0.f,
                      float(-2.0 * z));
     }
   spit(dir / "run.conf", format_run_config(c));
   write_snapshot((dir / "particles.bin").string(), f.ps, nullptr,
-                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, test::kRho0, 0.0, 0);
   // inlet: one section, one height; zs = d + a sin(wt), u = U + a sqrt(g/d) sin(wt)
   const double a = 0.01, om = 2 * M_PI / 1.0, T = 2.0;
   const int rows = 101;

@@ -40,7 +40,7 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
       max_err = std::max({max_err, double(std::fabs(gpu.ax[j] - cpu.ax[i])),
                           double(std::fabs(gpu.az[j] - cpu.az[i]))});
       scale = std::max(scale, double(std::hypot(cpu.ax[i], cpu.az[i])));
-      EXPECT_NEAR(gpu.rho[j], cpu.rho[i], 1e-3);
+      EXPECT_NEAR(gpu.rho_dev[j], cpu.rho_dev[i], 1e-3);
       EXPECT_NEAR(gpu.drho[j], cpu.drho[i], 1e-3 * (1.0 + std::fabs(cpu.drho[i])));
     }
     // Pressure turns the float32 rounding of the boundary density (|drho| <= 1e-3 above; the

@@ -46,7 +46,7 @@ FieldDiff compare(const ParticleSet& a, const ParticleSet& b) {
     const std::size_t j = it->second;
     d.pos = std::max({d.pos, std::fabs(a.x[i] - b.x[j]), std::fabs(a.z[i] - b.z[j])});
     d.vel = std::max({d.vel, double(std::fabs(a.vx[i] - b.vx[j])), double(std::fabs(a.vz[i] - b.vz[j]))});
-    const double dr = std::fabs(double(a.rho[i]) - b.rho[j]);
+    const double dr = std::fabs(double(a.rho_dev[i]) - b.rho_dev[j]);
     if (a.type[i] == kBoundary)
       d.rho_boundary = std::max(d.rho_boundary, dr);
     else
@@ -193,8 +193,8 @@ TEST(CudaLoop, GuardsMatchCpu) {
   c.domain_zmax = 1;
   {  // NaN velocity
     ParticleSet ps;
-    ps.push_back(11, kFluid, 0.0, 0.0, 0.f, 0.f, 1000.f);
-    ps.push_back(42, kFluid, 0.5, 0.5, std::numeric_limits<float>::quiet_NaN(), 0.f, 1000.f);
+    ps.push_back(11, kFluid, 0.0, 0.0, 0.f, 0.f, 0.f);
+    ps.push_back(42, kFluid, 0.5, 0.5, std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f);
     auto s = cuda::make_cuda_solver(c, ps);
     const StepReport r = s->step(1.0);
     ASSERT_TRUE(r.failed);
@@ -206,8 +206,8 @@ TEST(CudaLoop, GuardsMatchCpu) {
     RunConfig cg = c;
     cg.gravity = 1e12;
     ParticleSet ps;
-    ps.push_back(5, kFluid, 0.0, 0.0, 0.f, 0.f, 1000.f);
-    ps.push_back(6, kFluid, 0.5, 0.0, 0.f, 0.f, 1000.f);
+    ps.push_back(5, kFluid, 0.0, 0.0, 0.f, 0.f, 0.f);
+    ps.push_back(6, kFluid, 0.5, 0.0, 0.f, 0.f, 0.f);
     auto s = cuda::make_cuda_solver(cg, ps);
     auto cpu = make_cpu_solver(cg, ps);
     const StepReport r = s->step(1.0);
@@ -222,7 +222,7 @@ TEST(CudaLoop, GuardsMatchCpu) {
   }
   {  // leaving the box: same step, particle and position as the CPU
     ParticleSet ps;
-    ps.push_back(9, kFluid, 0.0, 0.99, 0.f, 20.f, 1000.f);
+    ps.push_back(9, kFluid, 0.0, 0.99, 0.f, 20.f, 0.f);
     auto s = cuda::make_cuda_solver(c, ps);
     auto cpu = make_cpu_solver(c, ps);
     StepReport r, rc;
@@ -248,7 +248,7 @@ void write_case(const fs::path& dir, const RunConfig& c, const ParticleSet& ps) 
   f << format_run_config(c);
   f.close();
   write_snapshot((dir / "particles.bin").string(), ps, nullptr,
-                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, test::kRho0, 0.0, 0);
 }
 
 std::string snap(const fs::path& dir, int k) {
@@ -281,7 +281,7 @@ TEST(CudaLoop, RunCaseWithCudaBackend) {
   ASSERT_EQ(run_case(dc.string(), oc, ec), kExitOk) << ec.str();
   ASSERT_EQ(run_case(dg.string(), og, eg), kExitOk) << eg.str();
   for (int k = 0; k < 3; ++k) {
-    const Snapshot a = read_snapshot(snap(dc, k)), b = read_snapshot(snap(dg, k));
+    const Snapshot a = read_snapshot(snap(dc, k), test::kRho0), b = read_snapshot(snap(dg, k), test::kRho0);
     EXPECT_EQ(a.step, b.step) << k;
     EXPECT_NEAR(a.time, b.time, 1e-6 * a.time) << k;
     EXPECT_TRUE(b.has("p"));
@@ -302,7 +302,7 @@ TEST(CudaLoop, RunCaseWithCudaBackend) {
   cu.dt_out = 0.002;
   cu.t_end = 0.2;
   ParticleSet pu = ps;
-  pu.push_back(999999, kFluid, 0.2, 0.7, 0.f, 30.f, 1000.f);
+  pu.push_back(999999, kFluid, 0.2, 0.7, 0.f, 30.f, 0.f);
   const fs::path du = fs::temp_directory_path() / "wcf_cuda_case_unstable";
   write_case(du, cu, pu);
   std::ostringstream eu;

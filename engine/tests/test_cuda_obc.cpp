@@ -28,6 +28,10 @@ using namespace wcf;
 
 namespace {
 
+// The garbage density (rho - rho0; rho = 1300 kg/m^3) the list tests put on every boundary and
+// buffer particle: a kernel that skips one leaves it there.
+constexpr float kGarbageDev = 300.f;
+
 #define SKIP_WITHOUT_DEVICE() \
   if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device"
 
@@ -84,12 +88,12 @@ Flume make_wave_current_flume() {
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
     }
   for (int k = 0; k < nl; ++k)
     for (int i = -nb; i < nx + nb; ++i) {
       const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z),
+      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z),
                      0.f, float(-2.0 * z));
     }
   // linear dispersion omega^2 = g k tanh(k d)
@@ -142,7 +146,7 @@ Diff compare(const ParticleSet& a, const ParticleSet& b) {
     ++d.common;
     d.pos = std::max({d.pos, std::fabs(a.x[i] - b.x[j]), std::fabs(a.z[i] - b.z[j])});
     d.vel = std::max({d.vel, double(std::fabs(a.vx[i] - b.vx[j])), double(std::fabs(a.vz[i] - b.vz[j]))});
-    if (a.type[i] != kBoundary) d.rho = std::max(d.rho, std::fabs(double(a.rho[i]) - b.rho[j]));
+    if (a.type[i] != kBoundary) d.rho = std::max(d.rho, std::fabs(double(a.rho_dev[i]) - b.rho_dev[j]));
   }
   return d;
 }
@@ -330,7 +334,7 @@ TEST(CudaObc, LookaheadEqualsOneStepMode) {
       EXPECT_EQ(pa.x, pb.x);
       EXPECT_EQ(pa.vx, pb.vx);
       EXPECT_EQ(pa.vz, pb.vz);
-      EXPECT_EQ(pa.rho, pb.rho);
+      EXPECT_EQ(pa.rho_dev, pb.rho_dev);
       EXPECT_EQ(a->created(), b->created());
       EXPECT_EQ(a->removed(), b->removed());
       EXPECT_EQ(a->open_boundary_counters().du[1], b->open_boundary_counters().du[1]);
@@ -400,7 +404,7 @@ std::vector<double> host_probes(const RunConfig& c, const ParticleSet& ps,
   cells.configure(c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax,
                   2.0 * c.h * (1.0 + 1e-6));
   cells.build(ps.x.data(), ps.z.data(), ps.size());
-  const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, cells.view());
+  const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, c.rho0, cells.view());
   const WendlandKernel2D k = WendlandKernel2D::make(c.h);
   const ProbeMethod pm;
   std::vector<double> out;
@@ -486,7 +490,7 @@ TEST(CudaObc, CompactListsReachEveryBoundaryAndBufferParticle) {
       st.active.vx[i] = 7.f;
       st.active.vz[i] = 7.f;
     }
-    if (t != kFluid) st.active.rho[i] = 1300.f;
+    if (t != kFluid) st.active.rho_dev[i] = kGarbageDev;
   }
   ASSERT_GT(n_bnd, 100u);
   ASSERT_GT(n_buf, 100u);
@@ -498,8 +502,8 @@ TEST(CudaObc, CompactListsReachEveryBoundaryAndBufferParticle) {
   const ParticleSet& pg = gpu->particles();
   const ParticleSet& pc = cpu->particles();
   ASSERT_EQ(pg.size(), pc.size());
-  ASSERT_EQ(fg.rho.size(), pg.size());
-  ASSERT_EQ(fc.rho.size(), pc.size());
+  ASSERT_EQ(fg.rho_dev.size(), pg.size());
+  ASSERT_EQ(fc.rho_dev.size(), pc.size());
   std::map<std::uint32_t, std::size_t> at;
   for (std::size_t i = 0; i < pc.size(); ++i) at[pc.id[i]] = i;
   double d_rho = 0, d_v = 0;
@@ -510,8 +514,8 @@ TEST(CudaObc, CompactListsReachEveryBoundaryAndBufferParticle) {
     const std::size_t j = at.at(pg.id[i]);
     ASSERT_EQ(pc.type[j], t);
     ++checked;
-    if (fg.rho[i] == 1300.f) ++left;
-    d_rho = std::max(d_rho, std::fabs(double(fg.rho[i]) - fc.rho[j]));
+    if (fg.rho_dev[i] == kGarbageDev) ++left;
+    d_rho = std::max(d_rho, std::fabs(double(fg.rho_dev[i]) - fc.rho_dev[j]));
     if (t != kBoundary) {
       if (pg.vx[i] == 7.f) ++left;
       d_v = std::max({d_v, double(std::fabs(pg.vx[i] - pc.vx[j])), double(std::fabs(pg.vz[i] - pc.vz[j]))});
@@ -639,20 +643,20 @@ TEST(CudaProbes, LookaheadSeriesMatchesCpu) {
   EXPECT_EQ(pa.x, pb.x);
   EXPECT_EQ(pa.z, pb.z);
   EXPECT_EQ(pa.vx, pb.vx);
-  EXPECT_EQ(pa.rho, pb.rho);
+  EXPECT_EQ(pa.rho_dev, pb.rho_dev);
 }
 
 namespace {
 
-// Boundary and buffer particles of a state by id: (type, rho, vx, vz).
+// Boundary and buffer particles of a state by id: (type, rho - rho0, vx, vz).
 struct Listed {
   std::uint8_t type;
   float rho, vx, vz;
 };
-std::map<std::uint32_t, Listed> listed_by_id(const ParticleSet& ps, const std::vector<float>& rho) {
+std::map<std::uint32_t, Listed> listed_by_id(const ParticleSet& ps, const std::vector<float>& dev) {
   std::map<std::uint32_t, Listed> m;
   for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.type[i] != kFluid) m[ps.id[i]] = Listed{ps.type[i], rho[i], ps.vx[i], ps.vz[i]};
+    if (ps.type[i] != kFluid) m[ps.id[i]] = Listed{ps.type[i], dev[i], ps.vx[i], ps.vz[i]};
   return m;
 }
 
@@ -690,7 +694,7 @@ TEST(CudaGhost, SplitEqualsOneThreadOnTheSameState) {
       st.active.vx[i] = 7.f;
       st.active.vz[i] = 7.f;
     }
-    if (t != kFluid) st.active.rho[i] = 1300.f;
+    if (t != kFluid) st.active.rho_dev[i] = kGarbageDev;
   }
   ASSERT_GT(n_bnd, 100u);
   ASSERT_GT(n_buf, 100u);
@@ -699,8 +703,8 @@ TEST(CudaGhost, SplitEqualsOneThreadOnTheSameState) {
   InteractionFields f1, f9;
   one->evaluate_forces(f1);
   split->evaluate_forces(f9);
-  const auto m1 = listed_by_id(one->particles(), f1.rho);
-  const auto m9 = listed_by_id(split->particles(), f9.rho);
+  const auto m1 = listed_by_id(one->particles(), f1.rho_dev);
+  const auto m9 = listed_by_id(split->particles(), f9.rho_dev);
   ASSERT_EQ(m1.size(), n_bnd + n_buf);
   ASSERT_EQ(m9.size(), n_bnd + n_buf);
   double d_rho = 0, d_v = 0;
@@ -710,8 +714,8 @@ TEST(CudaGhost, SplitEqualsOneThreadOnTheSameState) {
     ASSERT_NE(it, m9.end()) << "id " << id;
     const Listed& b = it->second;
     ASSERT_EQ(a.type, b.type) << "id " << id;
-    if (a.rho == 1300.f) ++left;
-    if (b.rho == 1300.f) ++left;
+    if (a.rho == kGarbageDev) ++left;
+    if (b.rho == kGarbageDev) ++left;
     d_rho = std::max(d_rho, std::fabs(double(a.rho) - b.rho));
     equal += a.rho == b.rho;
     if (a.type != kBoundary) {
@@ -754,9 +758,9 @@ TEST(CudaGhost, SplitRunMatchesOneThreadRun) {
   EXPECT_EQ(p9.x, pa.x);
   EXPECT_EQ(p9.z, pa.z);
   EXPECT_EQ(p9.vx, pa.vx);
-  EXPECT_EQ(p9.rho, pa.rho);
-  const auto m1 = listed_by_id(p1, p1.rho);
-  const auto m9 = listed_by_id(p9, p9.rho);
+  EXPECT_EQ(p9.rho_dev, pa.rho_dev);
+  const auto m1 = listed_by_id(p1, p1.rho_dev);
+  const auto m9 = listed_by_id(p9, p9.rho_dev);
   std::size_t n_bnd = 0, n_buf = 0, missing = 0, out_of_range = 0;
   double rel = 0;
   for (const auto& [id, a] : m1) {
@@ -768,8 +772,8 @@ TEST(CudaGhost, SplitRunMatchesOneThreadRun) {
     (a.type == kBoundary ? n_bnd : n_buf) += 1;
     const float b = it->second.rho;
     for (float r : {a.rho, b})
-      if (!(r >= f.cfg.rho_min && r <= f.cfg.rho_max)) ++out_of_range;
-    rel = std::max(rel, std::fabs(double(a.rho) - b) / a.rho);
+      if (!(f.cfg.rho0 + r >= f.cfg.rho_min && f.cfg.rho0 + r <= f.cfg.rho_max)) ++out_of_range;
+    rel = std::max(rel, std::fabs(double(a.rho) - b) / (f.cfg.rho0 + a.rho));
   }
   std::printf("[cuda ghost] %d steps: %zu boundary + %zu buffer particles in both runs (%zu not), "
               "max relative |d rho| split vs one thread %.3g\n",

@@ -92,7 +92,7 @@ TEST(ProbeBlocks, PiecesEqualProbeSurface) {
   cells.configure(c.domain_xmin, c.domain_xmax + 0.5, c.domain_zmin, c.domain_zmax,
                   2.0 * c.h * (1.0 + 1e-6));
   cells.build(ps.x.data(), ps.z.data(), ps.size());
-  const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, cells.view());
+  const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, c.rho0, cells.view());
   const WendlandKernel2D k = WendlandKernel2D::make(c.h);
   const ProbeMethod pm;
   int wet = 0, dry = 0;

@@ -88,7 +88,7 @@ TEST(CudaRestart, FlumeWithOpenBoundariesIsBitIdentical) {
   EXPECT_GT(cka.solver.removed + cka.solver.counters.mass_out[1], 0.0);
   EXPECT_GT(cka.solver.inactive.size(), 0u);
   EXPECT_NE(cka.solver.counters.eta_filtered[0], 0.0);
-  EXPECT_GT(read_snapshot(sa.back().string()).particles.count_by_type()[kInlet], 0u);
+  EXPECT_GT(read_snapshot(sa.back().string(), test::kRho0).particles.count_by_type()[kInlet], 0u);
   expect_same(cka.solver.active, ckb.solver.active, "active");
   expect_same(cka.solver.inactive, ckb.solver.inactive, "reservoir");
   EXPECT_EQ(cka.solver.t, ckb.solver.t);
@@ -147,7 +147,7 @@ TEST(CudaRestart, LosingTheLowPassDtChangesTheContinuation) {
   ASSERT_EQ(sb.size(), sa.size());
   ASSERT_LT(c.solver.t, 0.1 - 1e-3);  // the checkpoint is before the last output
   for (std::size_t k = 0; k + 1 < sa.size(); ++k)
-    if (read_snapshot(sb[k].string()).time < c.solver.t)  // written before the checkpoint
+    if (read_snapshot(sb[k].string(), test::kRho0).time < c.solver.t)  // written before the checkpoint
       EXPECT_TRUE(slurp(sa[k]) == slurp(sb[k])) << sb[k];
   EXPECT_FALSE(slurp(sa.back()) == slurp(sb.back())) << "the lost low-pass dt changed nothing";
 }
@@ -163,7 +163,7 @@ TEST(CudaRestart, CheckpointsCrossBackends) {
   make_flume_case(ref, kTEnd, kDtOut, "cuda_restart_flume");
   std::ostringstream er;
   ASSERT_EQ(run_case(ref.string(), opts("cuda"), er), kExitOk) << er.str();
-  const Snapshot fin_ref = read_snapshot(snapshots_of(ref).back().string());
+  const Snapshot fin_ref = read_snapshot(snapshots_of(ref).back().string(), test::kRho0);
   auto centre = [](const ParticleSet& p, double& xc, double& zc) {
     xc = zc = 0;
     std::size_t n = 0;
@@ -192,7 +192,7 @@ TEST(CudaRestart, CheckpointsCrossBackends) {
     EXPECT_NE(log.find("finished"), std::string::npos) << who;
     const auto s = snapshots_of(d);
     ASSERT_EQ(s.size(), 7u) << who;
-    const Snapshot fin = read_snapshot(s.back().string());
+    const Snapshot fin = read_snapshot(s.back().string(), test::kRho0);
     EXPECT_NEAR(fin.time, kTEnd, 1e-9) << who;
     const auto c = fin.particles.count_by_type(), cr = fin_ref.particles.count_by_type();
     for (int k = 0; k < kNumTypes; ++k)

@@ -17,7 +17,7 @@ ParticleSet hydrostatic_block(const RunConfig& c, int nx, int nz, double dp) {
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const double z = (j + 0.5) * dp;
-      ps.push_back(id++, kFluid, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z));
+      ps.push_back(id++, kFluid, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z));
     }
   return ps;
 }
@@ -70,7 +70,7 @@ TEST(DensityDiffusion, BumpDecays) {
       const bool centre = (i == n / 2 && j == n / 2);
       if (centre) bump = static_cast<std::uint32_t>(ps.size());
       ps.push_back(ps.size(), kFluid, (i + 0.5) * g.dp, (j + 0.5) * g.dp, 0.f, 0.f,
-                   centre ? 1002.f : 1000.f);
+                   centre ? 2.f : 0.f);  // rho - rho0
     }
   test::PhysicsFixture<decltype(ph)> f(c, ph, ps);
   const double dt = 2e-4;
@@ -80,8 +80,8 @@ TEST(DensityDiffusion, BumpDecays) {
     double vol_sum = 0, vol_abs = 0;
     for (std::uint32_t a = 0; a < f.ps.size(); ++a) {
       d[a] = f.fluid(a).drho;
-      vol_sum += (c.mass_fluid / f.ps.rho[a]) * d[a];
-      vol_abs += (c.mass_fluid / f.ps.rho[a]) * std::fabs(d[a]);
+      vol_sum += (c.mass_fluid / (c.rho0 + f.ps.rho_dev[a])) * d[a];
+      vol_abs += (c.mass_fluid / (c.rho0 + f.ps.rho_dev[a])) * std::fabs(d[a]);
     }
     if (step == 0) {
       EXPECT_LT(d[bump], -1.0);
@@ -89,9 +89,9 @@ TEST(DensityDiffusion, BumpDecays) {
       EXPECT_GT(d[bump - n], 0.0);
     }
     EXPECT_LT(std::fabs(vol_sum), 1e-5 * vol_abs);
-    for (std::uint32_t a = 0; a < f.ps.size(); ++a) f.ps.rho[a] += float(dt * d[a]);
+    for (std::uint32_t a = 0; a < f.ps.size(); ++a) f.ps.rho_dev[a] += float(dt * d[a]);
     f.refresh();
-    const double new_dev = f.ps.rho[bump] - 1000.0;
+    const double new_dev = f.ps.rho_dev[bump];
     EXPECT_LT(new_dev, dev);
     dev = new_dev;
   }

@@ -20,8 +20,8 @@ TEST(Interaction, TwoParticlesMatchHandComputation) {
   ParticleSet ps;
   const double xa = 0.30, za = 0.20, xb = 0.33, zb = 0.21;
   const float ua = 0.4f, wa = -0.1f, ub = -0.2f, wb = 0.05f, ra = 1003.f, rb = 998.f;
-  ps.push_back(0, kFluid, xa, za, ua, wa, ra);
-  ps.push_back(1, kFluid, xb, zb, ub, wb, rb);
+  ps.push_back(0, kFluid, xa, za, ua, wa, float(ra - rho0));  // the engine carries rho - rho0
+  ps.push_back(1, kFluid, xb, zb, ub, wb, float(rb - rho0));
   test::PhysicsFixture<decltype(ph)> f(c, ph, ps);
   const InteractionResult r = f.fluid(0);
   ASSERT_EQ(r.pairs, 1u);
@@ -56,7 +56,7 @@ TEST(Interaction, MomentumIsConserved) {
                                    FourtakasDiffusion::make(c.delta, c.h));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jit(-0.2 * g.dp, 0.2 * g.dp);
-  std::uniform_real_distribution<float> vel(-0.5f, 0.5f), den(990.f, 1010.f);
+  std::uniform_real_distribution<float> vel(-0.5f, 0.5f), den(-10.f, 10.f);  // rho - rho0
   ParticleSet ps;
   for (int j = 0; j < 15; ++j)
     for (int i = 0; i < 15; ++i)

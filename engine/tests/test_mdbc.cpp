@@ -13,7 +13,8 @@ using namespace wcf;
 
 namespace {
 
-double linear_field(double x, double z) { return 1000.0 + 40.0 * x - 25.0 * z; }
+// A linear density field as rho - rho0 (the engine's density variable, eos.h).
+double linear_field(double x, double z) { return 5.0 + 40.0 * x - 25.0 * z; }
 
 // Fluid on a jittered lattice above z = 0 (and only there: the ghost node near the bed sees a
 // one-sided neighbourhood), boundary particles below the bed with mirrored ghost nodes.
@@ -39,7 +40,7 @@ struct LinearSetup {
       for (int i = 8; i < 22; i += 3) {
         const double x = (i + 0.5) * dp, z = -(k + 0.5) * dp;
         boundary.push_back(id);
-        ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, 1000.f, 0.f, float(-2.0 * z));
+        ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, 0.f, 0.f, float(-2.0 * z));
       }
   }
 };
@@ -54,10 +55,12 @@ TEST(Mdbc, CorrectedExtrapolationReproducesLinearFieldExactly) {
     for (std::uint32_t a : s.boundary) {
       const MdbcSums sums = f.ghost_sums(a);
       ASSERT_GT(sums.n, 10);
-      const MdbcResult r = mdbc_extrapolate(sums, -f.ps.gx[a], -f.ps.gz[a], 1e-3f, 1000.f);
+      const MdbcResult r = mdbc_extrapolate(sums, -f.ps.gx[a], -f.ps.gz[a], 1e-3f, 0.f);
       ASSERT_EQ(r.mode, 2);
       const double exact = linear_field(f.ps.x[a], f.ps.z[a]);
-      EXPECT_NEAR(r.rho, exact, 2e-3) << "boundary particle " << a << " jitter " << jitter;
+      // float sums of rho - rho0 (up to 29 kg/m^3 here): exact to 3e-5 kg/m^3 (with rho ~ 1000
+      // in the sums, 2e-3)
+      EXPECT_NEAR(r.rho_dev, exact, 3e-5) << "boundary particle " << a << " jitter " << jitter;
       // The zeroth-order (Shepard) value misses the gradient: the test can tell them apart.
       const double shepard = sums.b[0] / sums.a[0];
       EXPECT_GT(std::fabs(shepard - exact), 0.05);
@@ -72,16 +75,16 @@ TEST(Mdbc, FallbacksShepardAndNoNeighbour) {
   const std::uint32_t a = s.boundary[0];
   const MdbcSums sums = f.ghost_sums(a);
   // determinant limit above any determinant: Shepard value
-  const MdbcResult shep = mdbc_extrapolate(sums, -f.ps.gx[a], -f.ps.gz[a], 1e30f, 1000.f);
+  const MdbcResult shep = mdbc_extrapolate(sums, -f.ps.gx[a], -f.ps.gz[a], 1e30f, 0.f);
   EXPECT_EQ(shep.mode, 1);
-  EXPECT_FLOAT_EQ(shep.rho, sums.b[0] / sums.a[0]);
-  // no fluid neighbour: the fallback (rho0)
-  const MdbcResult none = mdbc_extrapolate(MdbcSums{}, 0.f, 0.f, 1e-3f, 1000.f);
+  EXPECT_FLOAT_EQ(shep.rho_dev, sums.b[0] / sums.a[0]);
+  // no fluid neighbour: the fallback (the caller's; 0, i.e. rho0, for mDBC)
+  const MdbcResult none = mdbc_extrapolate(MdbcSums{}, 0.f, 0.f, 1e-3f, 0.25f);
   EXPECT_EQ(none.mode, 0);
-  EXPECT_EQ(none.rho, 1000.f);
-  // clamp: boundary density never below rho0
-  EXPECT_EQ(mdbc_clamp(990.f, 1000.f), 1000.f);
-  EXPECT_EQ(mdbc_clamp(1004.f, 1000.f), 1004.f);
+  EXPECT_EQ(none.rho_dev, 0.25f);
+  // clamp: boundary density never below rho0 (rho - rho0 never below 0)
+  EXPECT_EQ(mdbc_clamp(-10.f), 0.f);
+  EXPECT_EQ(mdbc_clamp(4.f), 4.f);
 }
 
 // Through the engine's gather (mdbc_boundary_density): hydrostatic fluid gives the
@@ -98,8 +101,8 @@ TEST(Mdbc, BoundaryDensityOfHydrostaticTank) {
     if (f.ps.type[a] != kBoundary) continue;
     const double x = f.ps.x[a], z = f.ps.z[a];
     if (!(z < 0 && x > 0.15 && x < 0.45)) continue;  // bed away from the walls
-    const float rho = mdbc_boundary_density(a, f.view(), f.cells.view(), ph);
-    EXPECT_NEAR(rho, test::hydrostatic_rho(c, z), 2e-3) << "z = " << z;
+    const float dev = mdbc_boundary_density(a, f.view(), f.cells.view(), ph);
+    EXPECT_NEAR(dev, test::hydrostatic_dev(c, z), 1e-5) << "z = " << z;
     ++checked;
   }
   EXPECT_GT(checked, 50);

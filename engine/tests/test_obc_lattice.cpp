@@ -30,8 +30,8 @@ ObcState three_section_state(double dp, float u_inner) {
   s.current = ProfileTable{2, cz, cu};
   s.outlet_level = 0.3f;
   s.det_min = 1e-3f;
-  s.rho_min = 900.f;
-  s.rho_max = 1100.f;
+  s.dev_min = -100.f;  // rho in [900, 1100]
+  s.dev_max = 100.f;
   return s;
 }
 

@@ -60,7 +60,8 @@ TEST(InletProfile, NearestSectionAndSurfaceClamp) {
 
 namespace {
 
-double linear_field(double x, double z) { return 1000.0 + 40.0 * x - 25.0 * z; }
+// A linear density field as rho - rho0 (the engine's density variable, eos.h).
+double linear_field(double x, double z) { return 5.0 + 40.0 * x - 25.0 * z; }
 
 ObcState inlet_state(double dp, float zs) {
   ObcState s;
@@ -73,8 +74,8 @@ ObcState inlet_state(double dp, float zs) {
   s.outlet_level = zs;
   s.current = ProfileTable{};
   s.det_min = 1e-3f;
-  s.rho_min = 900.f;
-  s.rho_max = 1100.f;
+  s.dev_min = -100.f;  // rho in [900, 1100]
+  s.dev_max = 100.f;
   return s;
 }
 
@@ -105,9 +106,9 @@ TEST(OpenBoundary, BufferExtrapolationReproducesLinearFieldExactly) {
     for (int k = 0; k < 8; ++k)
       for (int j = 5; j < 10; ++j) {  // rows with full support of their ghost nodes
         buf.push_back(id);
-        ps.push_back(id++, kInlet, -(k + 0.5) * dp, (j + 0.5) * dp, 0.f, 0.f, 1000.f);
+        ps.push_back(id++, kInlet, -(k + 0.5) * dp, (j + 0.5) * dp, 0.f, 0.f, 0.f);
         buf.push_back(id);
-        ps.push_back(id++, kOutlet, 0.6 + (k + 0.5) * dp, (j + 0.5) * dp, 0.f, 0.f, 1000.f);
+        ps.push_back(id++, kOutlet, 0.6 + (k + 0.5) * dp, (j + 0.5) * dp, 0.f, 0.f, 0.f);
       }
     const auto ph = test::physics_of(cfg, EosMorris::make(1000, 20, 9.81), NoDensityDiffusion{});
     test::PhysicsFixture<decltype(ph)> f(cfg, ph, ps);
@@ -117,8 +118,9 @@ TEST(OpenBoundary, BufferExtrapolationReproducesLinearFieldExactly) {
       const MdbcResult r = buffer_density_unclamped(a, k, st, f.view(), f.cells.view(), f.ph);
       ASSERT_EQ(r.mode, 2) << "particle " << a;
       const double exact = linear_field(f.ps.x[a], f.ps.z[a]);
-      // float sums, offsets up to 16 dp: 5e-3 kg/m^3 (5e-6 relative)
-      EXPECT_NEAR(r.rho, exact, 5e-3) << "buffer particle " << a << " jitter " << jitter;
+      // float sums of rho - rho0, offsets up to 16 dp: 2e-5 kg/m^3 (with rho ~ 1000 in the
+      // sums it was 5e-3)
+      EXPECT_NEAR(r.rho_dev, exact, 2e-5) << "buffer particle " << a << " jitter " << jitter;
       // the buffer particles themselves are not neighbours of the ghost nodes
       const double xg = buffer_ghost_x(st.zone[k], f.ps.x[a]);
       const MdbcSums sums = buffer_ghost_sums(xg, f.ps.z[a], f.view(), f.cells.view(), f.ph);
@@ -128,7 +130,7 @@ TEST(OpenBoundary, BufferExtrapolationReproducesLinearFieldExactly) {
       big.det_min = 1e30f;
       const MdbcResult sh = buffer_density_unclamped(a, k, big, f.view(), f.cells.view(), f.ph);
       EXPECT_EQ(sh.mode, 1);
-      EXPECT_FLOAT_EQ(sh.rho, sums.b[0] / sums.a[0]);
+      EXPECT_FLOAT_EQ(sh.rho_dev, sums.b[0] / sums.a[0]);
     }
   }
 }
@@ -138,17 +140,17 @@ TEST(OpenBoundary, NoFluidNeighbourGivesHydrostaticAndClamp) {
   RunConfig cfg = test::tank_config(g);
   cfg.domain_xmin = -1.0;
   ParticleSet ps;
-  ps.push_back(0, kInlet, -0.05, 0.1, 0.f, 0.f, 1000.f);
-  ps.push_back(1, kFluid, 1.5, 0.1, 0.f, 0.f, 1000.f);  // far away
+  ps.push_back(0, kInlet, -0.05, 0.1, 0.f, 0.f, 0.f);
+  ps.push_back(1, kFluid, 1.5, 0.1, 0.f, 0.f, 0.f);  // far away
   const EosMorris eos = EosMorris::make(1000, 20, 9.81);
   const auto ph = test::physics_of(cfg, eos, NoDensityDiffusion{});
   test::PhysicsFixture<decltype(ph)> f(cfg, ph, ps);
   const ObcState st = inlet_state(g.dp, 0.5f);
   const MdbcResult r = buffer_density_unclamped(0, 0, st, f.view(), f.cells.view(), f.ph);
   EXPECT_EQ(r.mode, 0);
-  EXPECT_NEAR(r.rho, 1000.0 + 1000.0 * 9.81 * 0.4 / 400.0, 1e-3);  // Morris, head 0.4 m
-  EXPECT_FLOAT_EQ(clamp_density(2000.f, 900.f, 1100.f), 1100.f);
-  EXPECT_FLOAT_EQ(clamp_density(10.f, 900.f, 1100.f), 900.f);
+  EXPECT_NEAR(r.rho_dev, 1000.0 * 9.81 * 0.4 / 400.0, 1e-6);  // Morris, head 0.4 m
+  EXPECT_FLOAT_EQ(clamp_density(1000.f, -100.f, 100.f), 100.f);
+  EXPECT_FLOAT_EQ(clamp_density(-990.f, -100.f, 100.f), -100.f);
 }
 
 TEST(OpenBoundary, LifeCycleDecisions) {

@@ -53,21 +53,21 @@ Flume make_flume(double U, bool write_buffers, double length = 1.0) {
   for (int j = 0; j < f.nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
     }
   for (int k = 0; k < nl; ++k)
     for (int i = -nb; i < nx + nb; ++i) {
       const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_rho(c, z), 0.f,
+      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z), 0.f,
                      float(-2.0 * z));
     }
   if (write_buffers)
     for (int j = 0; j < f.nz; ++j)
       for (int k = 0; k < nb; ++k) {
         const double z = (j + 0.5) * dp;
-        f.ps.push_back(id++, kInlet, -(k + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_rho(c, z));
+        f.ps.push_back(id++, kInlet, -(k + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
         f.ps.push_back(id++, kOutlet, g.length + (k + 0.5) * dp, z, float(U), 0.f,
-                       test::hydrostatic_rho(c, z));
+                       test::hydrostatic_dev(c, z));
       }
   // inlet series: one section, one height, still surface; current: uniform U
   InletSeries& s = f.obc.inlet;
@@ -130,7 +130,7 @@ void run_and_check(double U, bool write_buffers, double t_end) {
   double su = 0;
   std::size_t nf = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    ASSERT_TRUE(std::isfinite(ps.vx[i]) && std::isfinite(ps.vz[i]) && std::isfinite(ps.rho[i]));
+    ASSERT_TRUE(std::isfinite(ps.vx[i]) && std::isfinite(ps.vz[i]) && std::isfinite(ps.rho_dev[i]));
     if (ps.type[i] == kFluid) {
       su += ps.vx[i];
       ++nf;

@@ -31,7 +31,7 @@ struct Cloud {
   double dp = 0.02, h = 0, L = 1.0, d = 0.4, rho0 = 1000.0, mass = 0;
   ProbeCloud view() {
     cells.build(ps.x.data(), ps.z.data(), ps.size());
-    return probe_cloud(ps, mass, cells.view());
+    return probe_cloud(ps, mass, rho0, cells.view());
   }
 };
 
@@ -42,7 +42,7 @@ Cloud lattice(double jitter, bool with_bed, Vel vel) {
   c.mass = c.rho0 * c.dp * c.dp;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-jitter, jitter);
-  std::uniform_real_distribution<float> r(990.f, 1010.f);
+  std::uniform_real_distribution<float> r(-10.f, 10.f);  // rho - rho0: rho in [990, 1010]
   std::uint32_t id = 0;
   const int nx = static_cast<int>(std::lround(c.L / c.dp)), nz = static_cast<int>(std::lround(c.d / c.dp));
   for (int j = 0; j < nz; ++j)
@@ -50,12 +50,12 @@ Cloud lattice(double jitter, bool with_bed, Vel vel) {
       const double x = (i + 0.5 + u(rng)) * c.dp, z = (j + 0.5 + u(rng)) * c.dp;
       float vx, vz;
       vel(x, z, vx, vz);
-      c.ps.push_back(id++, kFluid, x, z, vx, vz, jitter > 0 ? r(rng) : float(c.rho0));
+      c.ps.push_back(id++, kFluid, x, z, vx, vz, jitter > 0 ? r(rng) : 0.f);
     }
   if (with_bed)
     for (int k = 0; k < 5; ++k)
       for (int i = 0; i < nx; ++i)
-        c.ps.push_back(id++, kBoundary, (i + 0.5) * c.dp, -(k + 0.5) * c.dp, 99.f, -99.f, 1000.f);
+        c.ps.push_back(id++, kBoundary, (i + 0.5) * c.dp, -(k + 0.5) * c.dp, 99.f, -99.f, 0.f);
   c.cells.configure(-0.2, c.L + 0.2, -0.2, c.d + 0.5, 2.0 * c.h * (1.0 + 1e-6));
   return c;
 }

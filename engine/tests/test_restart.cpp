@@ -100,7 +100,6 @@ TEST(Checkpoint, RoundTripAndCorruption) {
     s.counters.eta_filtered[k] = 0.0007 * (k + 1);
     s.counters.du[k] = 0.003 / 7.0 * (k + 1);
     s.absorb_h0[k] = 0.3 + 1e-9 * k;
-    s.absorb_target0[k] = -1e-4 * k;
   }
   s.last_dt = 6.1e-4;
   ck.driver.next_output = 13;
@@ -134,7 +133,6 @@ TEST(Checkpoint, RoundTripAndCorruption) {
     EXPECT_EQ(r.solver.counters.eta_filtered[k], s.counters.eta_filtered[k]);
     EXPECT_EQ(r.solver.counters.du[k], s.counters.du[k]);
     EXPECT_EQ(r.solver.absorb_h0[k], s.absorb_h0[k]);
-    EXPECT_EQ(r.solver.absorb_target0[k], s.absorb_target0[k]);
   }
   EXPECT_EQ(r.driver.next_output, 13u);
   EXPECT_EQ(r.driver.n_snapshots, 12u);
@@ -205,7 +203,7 @@ TEST(Restart, FlumeWithOpenBoundariesIsBitIdentical) {
     EXPECT_EQ(sa[k].filename(), sb[k].filename());
     EXPECT_TRUE(slurp(sa[k]) == slurp(sb[k])) << sb[k] << " differs from the uninterrupted run";
   }
-  const Snapshot fin = read_snapshot(sa.back().string());
+  const Snapshot fin = read_snapshot(sa.back().string(), test::kRho0);
   EXPECT_GT(fin.particles.count_by_type()[kInlet], 0u);
   const Checkpoint cka = read_checkpoint((a / "out" / "checkpoint.bin").string());
   const Checkpoint ckb = read_checkpoint((b / "out" / "checkpoint.bin").string());
@@ -284,7 +282,7 @@ TEST(OutputFailure, FileSizeLimitStopsWithPathAndKeepsEarlierFiles) {
   EXPECT_NE(err.find((dir / "out").string()), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(dir / "out" / "checkpoint.bin.tmp"));
   EXPECT_FALSE(fs::exists(dir / "out" / "checkpoint.bin"));
-  EXPECT_NO_THROW(read_snapshot((dir / "out" / "snap_00000.bin").string()));
+  EXPECT_NO_THROW(read_snapshot((dir / "out" / "snap_00000.bin").string(), test::kRho0));
   EXPECT_NE(slurp(dir / "out" / "run.log").find("file size limit"), std::string::npos);
 }
 

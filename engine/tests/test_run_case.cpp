@@ -42,7 +42,7 @@ fs::path make_case(const std::string& name, RunConfig& c, ParticleSet& ps) {
 void write_case(const fs::path& dir, const RunConfig& c, const ParticleSet& ps) {
   write_run_conf(dir, c);
   write_snapshot((dir / "particles.bin").string(), ps, nullptr,
-                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0.0, 0);
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, test::kRho0, 0.0, 0);
 }
 
 std::vector<std::string> lines_of(const fs::path& p) {
@@ -65,7 +65,7 @@ TEST(RunCase, WritesSnapshotsAndLogs) {
   for (int k = 0; k < 3; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "snap_%05d.bin", k);
-    const Snapshot s = read_snapshot((dir / "out" / name).string());
+    const Snapshot s = read_snapshot((dir / "out" / name).string(), test::kRho0);
     EXPECT_EQ(s.particles.size(), ps.size());
     EXPECT_TRUE(s.has("p") && s.has("id") && s.has("type") && !s.has("gx"));
     EXPECT_GE(s.time, 0.02 * k - 1e-12);
@@ -91,7 +91,7 @@ TEST(RunCase, InstabilityNamesParticleAndKeepsSnapshots) {
   c.t_end = 0.2;
   // a lone fluid particle above the water thrown upwards at 30 m/s leaves the box
   // (z > 0.8 m) after ~0.003 s, i.e. after the first output at 0.002 s
-  ps.push_back(999999, kFluid, 0.2, 0.7, 0.f, 30.f, 1000.f);
+  ps.push_back(999999, kFluid, 0.2, 0.7, 0.f, 30.f, 0.f);
   const std::size_t victim = ps.size() - 1;
   write_case(dir, c, ps);
   std::ostringstream err;
@@ -107,7 +107,7 @@ TEST(RunCase, InstabilityNamesParticleAndKeepsSnapshots) {
   EXPECT_NE(log.back().find("instability"), std::string::npos);
   // the state of the failing step: the particle is outside the box there, after the last snapshot
   EXPECT_NE(msg.find("the state at the failure: "), std::string::npos) << msg;
-  const Snapshot f = read_snapshot((dir / "out" / "failure.bin").string());
+  const Snapshot f = read_snapshot((dir / "out" / "failure.bin").string(), test::kRho0);
   EXPECT_EQ(f.particles.size(), ps.size());
   bool found = false;
   for (std::size_t i = 0; i < f.particles.size(); ++i) {
@@ -123,7 +123,7 @@ TEST(RunCase, InstabilityNamesParticleAndKeepsSnapshots) {
   };
   int last = 0;
   while (fs::exists(snap(last + 1))) ++last;
-  EXPECT_GT(f.time, read_snapshot(snap(last).string()).time);
+  EXPECT_GT(f.time, read_snapshot(snap(last).string(), test::kRho0).time);
 }
 
 TEST(RunCase, BadInputExitsWithTwo) {
@@ -146,18 +146,18 @@ TEST(RunCase, BadInputExitsWithTwo) {
   EXPECT_NE(err.str().find(where), std::string::npos) << err.str();
   // mDBC without ghost offsets in the particle file
   write_run_conf(dir, c);
-  write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, 0, 0);
+  write_snapshot((dir / "particles.bin").string(), ps, nullptr, {"x", "z", "vx", "vz", "rho"}, test::kRho0, 0, 0);
   std::ostringstream err2;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err2), kExitBadInput);
   EXPECT_NE(err2.str().find("'gx'"), std::string::npos) << err2.str();
   // every bad particle is reported, one line each
   write_run_conf(dir, c);
   ParticleSet bad = ps;
-  bad.rho[0] = std::nanf("");
+  bad.rho_dev[0] = std::nanf("");
   bad.x[1] = 1e6;
   bad.id[2] = bad.id[3];
   write_snapshot((dir / "particles.bin").string(), bad, nullptr,
-                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, 0, 0);
+                 {"x", "z", "vx", "vz", "rho", "gx", "gz"}, test::kRho0, 0, 0);
   std::ostringstream err3;
   EXPECT_EQ(run_case(dir.string(), RunOptions{}, err3), kExitBadInput);
   const std::string m = err3.str();

@@ -22,7 +22,7 @@ TEST(Timestep, FreeParticleFollowsParabolaExactly) {
   ParticleSet ps;
   const double x0 = 0.3, z0 = 1.0;
   const float u0 = 0.5f, w0 = 2.0f;
-  ps.push_back(7, kFluid, x0, z0, u0, w0, 1000.f);
+  ps.push_back(7, kFluid, x0, z0, u0, w0, 0.f);
   auto solver = make_cpu_solver(c, ps);
   const double dt_expected = c.cfl * std::min(std::sqrt(c.h / c.gravity), c.h / c.c0);
   for (int s = 0; s < 300; ++s) {
@@ -38,20 +38,21 @@ TEST(Timestep, FreeParticleFollowsParabolaExactly) {
   EXPECT_NEAR(p.z[0], z_exact, 1e-5);
   EXPECT_NEAR(p.x[0], x0 + u0 * t, 1e-6);
   EXPECT_NEAR(p.vz[0], w0 - c.gravity * t, 1e-4);
-  EXPECT_EQ(p.rho[0], 1000.f);
+  EXPECT_EQ(p.rho_dev[0], 0.f);
   EXPECT_EQ(p.id[0], 7u);
 }
 
 TEST(Timestep, PredictorCorrectorFormulas) {
-  const KinematicState s0{1.0, 2.0, 0.5f, -1.0f, 1000.f};
+  // density carried as rho - rho0 (rho0 = 1000, rho^n = 1001)
+  const KinematicState s0{1.0, 2.0, 0.5f, -1.0f, 1.f};
   const double dt = 0.01;
   const KinematicState h = symplectic_predictor(s0, 2.f, -9.81f, 50.f, dt);
   EXPECT_DOUBLE_EQ(h.x, 1.0 + 0.005 * 0.5);
   EXPECT_NEAR(h.vz, -1.0 - 0.005 * 9.81, 1e-6);
-  EXPECT_NEAR(h.rho, 1000.25, 1e-4);
-  const KinematicState n = symplectic_corrector(s0, 2.f, -9.81f, 50.f, h.rho, dt);
-  const double eps = -(50.0 / h.rho) * dt;
-  EXPECT_NEAR(n.rho, 1000.0 * (2 - eps) / (2 + eps), 1e-3);
+  EXPECT_NEAR(h.rho_dev, 1.25, 1e-6);
+  const KinematicState n = symplectic_corrector(s0, 2.f, -9.81f, 50.f, 1000.f, h.rho_dev, dt);
+  const double eps = -(50.0 / (1000.0 + h.rho_dev)) * dt;
+  EXPECT_NEAR(n.rho_dev, 1001.0 * (2 - eps) / (2 + eps) - 1000.0, 1e-5);
   EXPECT_NEAR(n.vx, 0.5 + 0.02, 1e-6);
   EXPECT_NEAR(n.x, 1.0 + 0.5 * dt * (0.5 + 0.52), 1e-9);
 }

@@ -18,6 +18,9 @@ struct TankGeometry {
   double wall_top = 0.6;
 };
 
+// Reference density of the test configurations (particle files carry rho, the engine rho - rho0).
+constexpr double kRho0 = 1000.0;
+
 inline RunConfig tank_config(const TankGeometry& g, EosKind eos = EosKind::morris,
                              BoundaryKind bc = BoundaryKind::mdbc,
                              DiffusionKind ddt = DiffusionKind::fourtakas) {
@@ -26,7 +29,7 @@ inline RunConfig tank_config(const TankGeometry& g, EosKind eos = EosKind::morri
   c.case_name = "test_tank";
   c.particles_file = "particles.bin";
   c.gravity = 9.81;
-  c.rho0 = 1000.0;
+  c.rho0 = kRho0;
   c.c0 = 10.0 * std::sqrt(c.gravity * g.depth);
   c.eos = eos;
   c.tait_gamma = 7.0;
@@ -55,11 +58,11 @@ inline RunConfig tank_config(const TankGeometry& g, EosKind eos = EosKind::morri
   return c;
 }
 
-// Hydrostatic density at height z for the configured EOS (rho0 above the surface).
-inline float hydrostatic_rho(const RunConfig& c, double z) {
+// Hydrostatic density deviation rho - rho0 at height z for the configured EOS (0 above the surface).
+inline float hydrostatic_dev(const RunConfig& c, double z) {
   const double p = c.rho0 * c.gravity * std::max(0.0, c.still_water_level - z);
-  if (c.eos == EosKind::morris) return EosMorris::make(c.rho0, c.c0, c.gravity).density(float(p));
-  return EosTait::make(c.rho0, c.c0, c.tait_gamma, c.gravity).density(float(p));
+  if (c.eos == EosKind::morris) return EosMorris::make(c.rho0, c.c0, c.gravity).dev_from_pressure(float(p));
+  return EosTait::make(c.rho0, c.c0, c.tait_gamma, c.gravity).dev_from_pressure(float(p));
 }
 
 // Still water in a tank: fluid at (i+1/2, j+1/2) dp over [0, L] x [0, d]; bed and walls of
@@ -74,14 +77,14 @@ inline ParticleSet still_water_tank(const RunConfig& c, const TankGeometry& g) {
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const double x = (i + 0.5) * g.dp, z = (j + 0.5) * g.dp;
-      ps.push_back(id++, kFluid, x, z, 0.f, 0.f, hydrostatic_rho(c, z));
+      ps.push_back(id++, kFluid, x, z, 0.f, 0.f, hydrostatic_dev(c, z));
     }
   auto add_boundary = [&](double x, double z) {
     float gx = 0.f, gz = 0.f;
     if (x < 0) gx = static_cast<float>(-2.0 * x);
     if (x > g.length) gx = static_cast<float>(2.0 * (g.length - x));
     if (z < 0) gz = static_cast<float>(-2.0 * z);
-    ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, hydrostatic_rho(c, z), gx, gz);
+    ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, hydrostatic_dev(c, z), gx, gz);
   };
   for (int k = 0; k < g.layers; ++k)  // bed incl. corners
     for (int i = -g.layers; i < nx + g.layers; ++i) add_boundary((i + 0.5) * g.dp, -(k + 0.5) * g.dp);

@@ -27,7 +27,7 @@ class ParticleSet:
     x: np.ndarray  # float64
     z: np.ndarray  # float64
     type: np.ndarray  # uint8
-    rho: np.ndarray  # float32
+    rho: np.ndarray  # float64 (written as f64: the engine works with rho - rho0)
     vx: np.ndarray  # float32
     vz: np.ndarray  # float32
     gx: np.ndarray  # float32 (mDBC ghost offset; 0 for non-boundary particles)
@@ -143,7 +143,7 @@ def generate(res: Resolved) -> ParticleSet:
         x=x,
         z=z,
         type=ptype,
-        rho=rho.astype(np.float32),
+        rho=rho.astype(np.float64),
         vx=zeros,
         vz=zeros.copy(),
         gx=gx.astype(np.float32),

@@ -38,7 +38,9 @@ FIELD_DTYPES = {
     "z": np.dtype("<f8"),
     "vx": np.dtype("<f4"),
     "vz": np.dtype("<f4"),
-    "rho": np.dtype("<f4"),
+    # f64 in particles.bin: the engine carries rho - rho0, and a float rho near 1000 would
+    # quantise that by 6e-5 kg/m^3 at t = 0 (formats.md section 1; snapshots carry f32)
+    "rho": np.dtype("<f8"),
     "p": np.dtype("<f4"),
     "gx": np.dtype("<f4"),
     "gz": np.dtype("<f4"),

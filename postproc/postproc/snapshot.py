@@ -54,6 +54,10 @@ STANDARD_FIELDS: dict[str, np.dtype] = {
     "gz": DTYPE_CODES[3],
 }
 
+#: other dtypes a standard field may have: gencase writes rho in float64 in particles.bin (the
+#: engine carries rho - rho0 and starts it from there); snapshots carry float32.
+ALTERNATE_DTYPES: dict[str, tuple[np.dtype, ...]] = {"rho": (DTYPE_CODES[4],)}
+
 #: particle type codes
 TYPE_CODES: dict[str, int] = {"fluid": 0, "boundary": 1, "inlet": 2, "outlet": 3}
 TYPE_NAMES: tuple[str, ...] = ("fluid", "boundary", "inlet", "outlet")
@@ -169,7 +173,8 @@ def read_snapshot(path: str | os.PathLike[str]) -> Snapshot:
         if code not in DTYPE_CODES:
             raise fail(f"{where}: unknown dtype code {code} (known: 1 u8, 2 u32, 3 f32, 4 f64)")
         dt = DTYPE_CODES[code]
-        if fname in STANDARD_FIELDS and STANDARD_FIELDS[fname] != dt:
+        if fname in STANDARD_FIELDS and STANDARD_FIELDS[fname] != dt \
+                and dt not in ALTERNATE_DTYPES.get(fname, ()):
             raise fail(f"{where}: dtype code {code} ({dt}), formats.md says "
                        f"{_CODE_OF_DTYPE[STANDARD_FIELDS[fname]]} ({STANDARD_FIELDS[fname]})")
         if comps != 1:
@@ -220,11 +225,13 @@ def write_snapshot(
     time: float = 0.0,
     step: int = 0,
     counts: Counts | None = None,
+    particle_file: bool = False,
 ) -> Path:
     """Write a ``WCFSNAP`` v1 file (for tests and tools), atomically (temp name + rename).
 
     Fields with a standard name (formats.md) are converted to its dtype; other fields keep
-    their dtype, which must be u8, u32, f32 or f64.  Counts by type are taken from the
+    their dtype, which must be u8, u32, f32 or f64.  ``particle_file``: the layout of gencase's
+    ``particles.bin``, ``rho`` in float64 (the engine starts rho - rho0 from it).  Counts by type are taken from the
     ``type`` field when present; otherwise ``counts`` must be given.
     """
     p = Path(path)
@@ -236,6 +243,8 @@ def write_snapshot(
             raise ValueError(f"field name {fname!r} must be 1..{NAME_BYTES} ASCII bytes")
         dt = STANDARD_FIELDS.get(fname)
         a = np.asarray(values)
+        if particle_file and fname == "rho":
+            dt = DTYPE_CODES[4]
         if dt is None:
             dt = a.dtype.newbyteorder("<") if a.dtype.byteorder == ">" else a.dtype
             if dt not in _CODE_OF_DTYPE:

@@ -69,14 +69,16 @@ def test_hydrostatic_density(tmp_path, write_case, run_cli, eos):
     assert c0 == pytest.approx(10 * math.sqrt(G * 0.2), rel=1e-12)
     d = 0.2
     z, rho = snap.fields["z"], snap.fields["rho"].astype(np.float64)
-    # pressure from the EOS must equal rho0 g (d - z) below the surface (float32 density: ~1e-7 relative)
+    # pressure from the EOS must equal rho0 g (d - z) below the surface; the density is float64
+    # (formats.md: the engine starts rho - rho0 from it), so to ~1e-12 relative, not float32's 1e-7
     if eos == "morris":
         p = c0**2 * (rho - RHO0)  # Eq. 12
     else:
         p = c0**2 * RHO0 / 7 * ((rho / RHO0) ** 7 - 1)  # Eq. 11
     expected = RHO0 * G * np.maximum(d - z, 0.0)
-    tol = c0**2 * RHO0 * 2e-7  # the float32 rounding of rho, expressed in pressure
-    assert np.max(np.abs(p - expected)) < tol + 1e-6 * expected.max()
+    assert snap.fields["rho"].dtype == np.float64
+    tol = c0**2 * RHO0 * 1e-12  # double rounding of rho, expressed in pressure
+    assert np.max(np.abs(p - expected)) < tol + 1e-12 * expected.max()
     t = snap.fields["type"]
     above = (t == 1) & (z > d)
     assert above.any() and np.all(rho[above] == RHO0)  # clamped above the still surface
@@ -157,7 +159,7 @@ def test_particle_file_layout(tmp_path, write_case, run_cli):
                           count=int(h["nfields"]), offset=88)
     names = [bytes(e["name"]).decode() for e in table]
     assert names == ["id", "type", "x", "z", "vx", "vz", "rho", "gx", "gz"]
-    codes = {"id": 2, "type": 1, "x": 4, "z": 4, "vx": 3, "vz": 3, "rho": 3, "gx": 3, "gz": 3}
+    codes = {"id": 2, "type": 1, "x": 4, "z": 4, "vx": 3, "vz": 3, "rho": 4, "gx": 3, "gz": 3}  # rho: f64
     expected_off = 88 + 32 * len(names)
     for e, name in zip(table, names):
         assert int(e["dtype"]) == codes[name] and int(e["c"]) == 1

@@ -65,7 +65,7 @@ def shifted_copy(src: Path, dst: Path, shift: float) -> None:
     snap = read_snapshot(src / "particles.bin")
     fields = {name: np.array(values) for name, values in snap.fields.items()}
     fields["x"] = fields["x"] + shift
-    write_snapshot(dst / "particles.bin", fields, time=snap.time, step=snap.step)
+    write_snapshot(dst / "particles.bin", fields, time=snap.time, step=snap.step, particle_file=True)
 
 
 @pytest.fixture(scope="module")

@@ -70,7 +70,7 @@ def check_checkpoint(path: Path) -> None:
     data = path.read_bytes()
     assert data[:8] == b"WCFCKPT\0", f"{path}: bad magic"
     version, _, file_bytes = struct.unpack_from("<IIQ", data, 8)
-    assert version == 1 and file_bytes == len(data), f"{path}: {len(data)} bytes, header {file_bytes}"
+    assert version == 2 and file_bytes == len(data), f"{path}: {len(data)} bytes, header {file_bytes}"
     (stored,) = struct.unpack_from("<Q", data, len(data) - 8)
     assert fnv1a64(data[:-8]) == stored, f"{path}: checksum mismatch"
 

@@ -74,6 +74,20 @@ def test_write_then_read_round_trip(tmp_path: Path) -> None:
     assert all(o % 8 == 0 for o in offsets)
 
 
+def test_particle_file_keeps_density_in_double(tmp_path: Path) -> None:
+    """particles.bin carries rho in float64 (formats.md: the engine starts rho - rho0 from it);
+    the reader accepts it, and a float64 rho one micro-kg/m^3 above rho0 survives the round trip."""
+    rho = np.array([1000.000001, 1000.5, 999.25])
+    fields = {"type": np.zeros(3, np.uint8), "x": np.zeros(3), "rho": rho}
+    s = read_snapshot(write_snapshot(tmp_path / "p.bin", fields, particle_file=True))
+    assert s["rho"].dtype == np.float64
+    np.testing.assert_array_equal(s["rho"], rho)
+    assert s["rho"][0] - 1000.0 == pytest.approx(1e-6, rel=1e-6)
+    # the default (snapshot) layout rounds it to float32, where the micro-step is lost
+    s32 = read_snapshot(write_snapshot(tmp_path / "s.bin", fields))
+    assert s32["rho"].dtype == np.float32 and s32["rho"][0] == np.float32(1000.0)
+
+
 def _patch(path: Path, offset: int, fmt: str, value: object) -> None:
     raw = bytearray(path.read_bytes())
     struct.pack_into(fmt, raw, offset, value)

@@ -57,7 +57,7 @@ class Failures {
 }  // namespace
 
 ParticleSet load_particles(const RunConfig& cfg, const std::string& path) {
-  Snapshot s = read_snapshot(path);  // header, sizes, field table, types (before allocating)
+  Snapshot s = read_snapshot(path, cfg.rho0);  // header, sizes, field table, types (before allocating)
   std::vector<std::string> required = {"id", "type", "x", "z", "vx", "vz", "rho"};
   if (cfg.boundary == BoundaryKind::mdbc) {
     required.push_back("gx");
@@ -74,7 +74,7 @@ ParticleSet load_particles(const RunConfig& cfg, const std::string& path) {
   if (ps.size() >= 0xffffffffull)
     throw InputError(path + ": " + std::to_string(ps.size()) + " particles: too many for 32-bit indices");
   GuardLimits lim{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                  static_cast<float>(cfg.rho_min), static_cast<float>(cfg.rho_max)};
+                  static_cast<float>(cfg.rho_min - cfg.rho0), static_cast<float>(cfg.rho_max - cfg.rho0)};
   std::unordered_set<std::uint32_t> ids;
   ids.reserve(ps.size());
   Failures bad(path);
@@ -82,14 +82,15 @@ ParticleSet load_particles(const RunConfig& cfg, const std::string& path) {
     const std::string who = "particle " + std::to_string(i) + " (id " +
                             std::to_string(ps.id[i]) + ", type " + std::to_string(ps.type[i]) + ")";
     if (!ids.insert(ps.id[i]).second) bad.add(who + ": duplicate id");
-    const Fault f = check_particle(lim, ps.type[i], ps.x[i], ps.z[i], ps.vx[i], ps.vz[i], ps.rho[i]);
+    const double rho = cfg.rho0 + ps.rho_dev[i];
+    const Fault f = check_particle(lim, ps.type[i], ps.x[i], ps.z[i], ps.vx[i], ps.vz[i], ps.rho_dev[i]);
     if (f != Fault::none)
       bad.add(who + " at (" + std::to_string(ps.x[i]) + ", " + std::to_string(ps.z[i]) +
               "), v (" + std::to_string(ps.vx[i]) + ", " + std::to_string(ps.vz[i]) + "), rho " +
-              std::to_string(ps.rho[i]) + ": " + fault_name(f) +
+              std::to_string(rho) + ": " + fault_name(f) +
               " in the initial state (run.conf domain_* [m], rho_min/rho_max [kg/m^3])");
-    else if (!(ps.rho[i] > 0.f))
-      bad.add(who + ": density " + std::to_string(ps.rho[i]) + " kg/m^3 must be > 0");
+    else if (!(rho > 0.0))
+      bad.add(who + ": density " + std::to_string(rho) + " kg/m^3 must be > 0");
     if (ps.type[i] == kBoundary && cfg.boundary == BoundaryKind::mdbc &&
         !(finite_value(ps.gx[i]) && finite_value(ps.gz[i]) && (ps.gx[i] != 0.f || ps.gz[i] != 0.f)))
       bad.add(who + ": mDBC ghost offset (gx, gz) = (" + std::to_string(ps.gx[i]) + ", " +
@@ -424,7 +425,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   auto write_state = [&](const fs::path& path) {
     const ParticleSet& cur = solver->particles();
     if (want_p) solver->pressure(pbuf);
-    write_snapshot(path.string(), cur, want_p ? &pbuf : nullptr, cfg.output_fields,
+    write_snapshot(path.string(), cur, want_p ? &pbuf : nullptr, cfg.output_fields, cfg.rho0,
                    solver->time(), solver->step_count(), opt.fsync);
   };
   auto write_snap = [&]() {

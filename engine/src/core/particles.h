@@ -12,13 +12,14 @@
 namespace wcf {
 
 // The state that persists from step to step and is written to snapshots.
-// Positions are double; all other fields float (formats.md). Arrays can be
-// resized between steps (open boundaries create and remove particles).
+// Positions are double; all other fields float (formats.md). Density is carried as its
+// deviation from rest, rho_dev = rho - rho0 (physics/eos.h: float rho ~ 1000 resolves only
+// 6e-5 kg/m^3). Arrays can be resized between steps (open boundaries create and remove particles).
 struct ParticleSet {
   std::vector<std::uint32_t> id;
   std::vector<std::uint8_t> type;
   std::vector<double> x, z;
-  std::vector<float> vx, vz, rho;
+  std::vector<float> vx, vz, rho_dev;  // rho_dev = rho - rho0
   std::vector<float> gx, gz;  // mDBC ghost-node offsets (0 for non-boundary)
 
   std::size_t size() const { return id.size(); }
@@ -30,7 +31,7 @@ struct ParticleSet {
     z.resize(n);
     vx.resize(n);
     vz.resize(n);
-    rho.resize(n);
+    rho_dev.resize(n);
     gx.resize(n);
     gz.resize(n);
   }
@@ -42,21 +43,21 @@ struct ParticleSet {
     z.reserve(n);
     vx.reserve(n);
     vz.reserve(n);
-    rho.reserve(n);
+    rho_dev.reserve(n);
     gx.reserve(n);
     gz.reserve(n);
   }
 
   // Append one particle (used by generators and, later, by inlet refilling).
   void push_back(std::uint32_t pid, std::uint8_t t, double px, double pz, float pvx, float pvz,
-                 float prho, float pgx = 0.f, float pgz = 0.f) {
+                 float pdev, float pgx = 0.f, float pgz = 0.f) {
     id.push_back(pid);
     type.push_back(t);
     x.push_back(px);
     z.push_back(pz);
     vx.push_back(pvx);
     vz.push_back(pvz);
-    rho.push_back(prho);
+    rho_dev.push_back(pdev);
     gx.push_back(pgx);
     gz.push_back(pgz);
   }
@@ -69,14 +70,14 @@ struct ParticleSet {
     z[to] = z[from];
     vx[to] = vx[from];
     vz[to] = vz[from];
-    rho[to] = rho[from];
+    rho_dev[to] = rho_dev[from];
     gx[to] = gx[from];
     gz[to] = gz[from];
   }
 
   // Append particle i of another set.
   void append_from(const ParticleSet& o, std::size_t i) {
-    push_back(o.id[i], o.type[i], o.x[i], o.z[i], o.vx[i], o.vz[i], o.rho[i], o.gx[i], o.gz[i]);
+    push_back(o.id[i], o.type[i], o.x[i], o.z[i], o.vx[i], o.vz[i], o.rho_dev[i], o.gx[i], o.gz[i]);
   }
 
   // Number of particles of each type.

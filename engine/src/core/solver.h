@@ -15,7 +15,7 @@ namespace wcf {
 // Forces of one evaluation at the current state (for tests and backend comparison).
 struct InteractionFields {
   std::vector<float> ax, az, drho;  // per particle, in particles() order
-  std::vector<float> rho;           // densities used (boundary densities after mDBC)
+  std::vector<float> rho_dev;       // rho - rho0 used (boundary densities after mDBC)
   std::uint64_t pairs = 0;
   double mu_max = 0, acc_max = 0, c_max = 0;
 };
@@ -26,7 +26,8 @@ struct Instability {
   std::uint32_t id = 0;
   std::uint8_t type = 0;
   double x = 0, z = 0;
-  float vx = 0, vz = 0, rho = 0;
+  float vx = 0, vz = 0;
+  double rho = 0;         // density rho0 + rho_dev [kg/m^3]
   double t = 0;           // simulated time at the end of the failing step
   std::uint64_t step = 0; // step counter at the end of the failing step
   double dt = 0;
@@ -35,7 +36,7 @@ struct Instability {
 
 // The instability record of particle a of a particle set (CPU and GPU backends alike).
 template <class Particles>
-Instability instability_of(const Particles& ps, std::size_t a, Fault f, double t,
+Instability instability_of(const Particles& ps, std::size_t a, Fault f, double rho0, double t,
                            std::uint64_t step, double dt) {
   Instability in;
   in.fault = f;
@@ -45,7 +46,7 @@ Instability instability_of(const Particles& ps, std::size_t a, Fault f, double t
   in.z = ps.z[a];
   in.vx = ps.vx[a];
   in.vz = ps.vz[a];
-  in.rho = ps.rho[a];
+  in.rho = rho0 + ps.rho_dev[a];
   in.t = t;
   in.step = step;
   in.dt = dt;
@@ -80,8 +81,7 @@ struct SolverState {
   std::uint64_t next_id = 0;  // id of the next particle created
   OpenBoundaryCounters counters;  // n_inactive is inactive.size()
   double last_dt = 0;             // the step just taken (the absorption low pass spans it)
-  double absorb_h0[2] = {0, 0};       // strip column heights at t = 0 (absorption reference)
-  double absorb_target0[2] = {0, 0};  // target levels at t = 0
+  double absorb_h0[2] = {0, 0};   // strip column heights at t = 0 (absorption reference)
 };
 
 // An in-run probe (docs/engine.md "Probes"; physics/probe.h): a surface-elevation gauge at x

@@ -12,7 +12,7 @@ namespace wcf {
 namespace {
 
 constexpr char kMagic[8] = {'W', 'C', 'F', 'C', 'K', 'P', 'T', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: density stored as rho - rho0
 constexpr std::size_t kHeaderBytes = 296;
 constexpr std::size_t kBytesPerParticle = 4 + 1 + 8 + 8 + 5 * 4;  // before padding
 
@@ -68,7 +68,8 @@ void layout(Header& h, CK& ck) {
     f64(152 + 8 * k, s.counters.eta_filtered[k]);
     f64(168 + 8 * k, s.counters.du[k]);
     f64(184 + 8 * k, s.absorb_h0[k]);
-    f64(200 + 8 * k, s.absorb_target0[k]);
+    double reserved = 0;  // version 1 held the absorption's target levels at t = 0 (always 0)
+    f64(200 + 8 * k, reserved);
   }
   u64(216, d.next_output);
   u64(224, d.n_snapshots);
@@ -105,7 +106,7 @@ void write_set(HashingWriter& w, const ParticleSet& ps) {
   w.array(ps.type.data(), n);
   w.array(ps.x.data(), 8 * n);
   w.array(ps.z.data(), 8 * n);
-  for (const auto* v : {&ps.vx, &ps.vz, &ps.rho, &ps.gx, &ps.gz}) w.array(v->data(), 4 * n);
+  for (const auto* v : {&ps.vx, &ps.vz, &ps.rho_dev, &ps.gx, &ps.gz}) w.array(v->data(), 4 * n);
 }
 
 std::size_t read_set(const std::vector<unsigned char>& buf, std::size_t off, std::size_t n,
@@ -119,7 +120,7 @@ std::size_t read_set(const std::vector<unsigned char>& buf, std::size_t off, std
   take(ps.type.data(), n);
   take(ps.x.data(), 8 * n);
   take(ps.z.data(), 8 * n);
-  for (auto* v : {&ps.vx, &ps.vz, &ps.rho, &ps.gx, &ps.gz}) take(v->data(), 4 * n);
+  for (auto* v : {&ps.vx, &ps.vz, &ps.rho_dev, &ps.gx, &ps.gz}) take(v->data(), 4 * n);
   return off;
 }
 
@@ -192,7 +193,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   Header h(std::vector<unsigned char>(buf.begin(), buf.begin() + kHeaderBytes));
   const auto version = h.get<std::uint32_t>(8);
   if (version != kVersion)
-    fail("unsupported checkpoint version " + std::to_string(version) + " (expected 1)");
+    fail("unsupported checkpoint version " + std::to_string(version) + " (expected " + std::to_string(kVersion) + ")");
   const auto file_bytes = h.get<std::uint64_t>(16);
   if (file_bytes != buf.size())
     fail("file_bytes = " + std::to_string(file_bytes) + " but the file has " +

@@ -32,7 +32,8 @@ std::size_t dtype_size(std::uint32_t d) {
   }
 }
 
-// Expected dtype of each field of version 1.
+// Dtype of each field of version 1 as written ("rho" is also read as f64: gencase writes the
+// initial densities in double so that rho - rho0 starts exact, formats.md section 1).
 const std::map<std::string, std::uint32_t>& field_dtypes() {
   static const std::map<std::string, std::uint32_t> m = {
       {"id", kU32}, {"type", kU8}, {"x", kF64},  {"z", kF64},  {"vx", kF32},
@@ -60,11 +61,10 @@ const void* field_data(const ParticleSet& ps, const std::vector<float>* p, const
   if (n == "z") return ps.z.data();
   if (n == "vx") return ps.vx.data();
   if (n == "vz") return ps.vz.data();
-  if (n == "rho") return ps.rho.data();
   if (n == "gx") return ps.gx.data();
   if (n == "gz") return ps.gz.data();
   if (n == "p") return p ? p->data() : nullptr;
-  return nullptr;
+  return nullptr;  // "rho" is converted from rho_dev by the writer
 }
 
 void* field_dest(ParticleSet& ps, std::vector<float>& p, const std::string& n) {
@@ -74,11 +74,10 @@ void* field_dest(ParticleSet& ps, std::vector<float>& p, const std::string& n) {
   if (n == "z") return ps.z.data();
   if (n == "vx") return ps.vx.data();
   if (n == "vz") return ps.vz.data();
-  if (n == "rho") return ps.rho.data();
   if (n == "gx") return ps.gx.data();
   if (n == "gz") return ps.gz.data();
   if (n == "p") return p.data();
-  return nullptr;
+  return nullptr;  // "rho" is converted to rho_dev by the reader
 }
 
 }  // namespace
@@ -90,8 +89,8 @@ bool Snapshot::has(const std::string& name) const {
 }
 
 void write_snapshot(const std::string& path, const ParticleSet& ps, const std::vector<float>* p,
-                    const std::vector<std::string>& fields, double time, std::uint64_t step,
-                    bool durable) {
+                    const std::vector<std::string>& fields, double rho0, double time,
+                    std::uint64_t step, bool durable) {
   std::vector<std::string> names = {"id", "type"};
   for (const auto& f : fields) {
     if (f == "id" || f == "type") continue;
@@ -139,9 +138,14 @@ void write_snapshot(const std::string& path, const ParticleSet& ps, const std::v
   AtomicFile out(path, durable);
   out.write(head.data(), head.size());
   const char zeros[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::vector<float> rho;
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::size_t bytes = n * dtype_size(field_dtypes().at(names[i]));
-    out.write(field_data(ps, p, names[i]), bytes);
+    if (names[i] == "rho") {
+      rho.resize(n);
+      for (std::size_t a = 0; a < n; ++a) rho[a] = static_cast<float>(rho0 + ps.rho_dev[a]);
+    }
+    out.write(names[i] == "rho" ? rho.data() : field_data(ps, p, names[i]), bytes);
     out.write(zeros, pad8(bytes) - bytes);
   }
   if (out.bytes_written() != file_bytes)
@@ -150,7 +154,7 @@ void write_snapshot(const std::string& path, const ParticleSet& ps, const std::v
   out.commit();
 }
 
-Snapshot read_snapshot(const std::string& path) {
+Snapshot read_snapshot(const std::string& path, double rho0) {
   // Header and field table are read and checked first; the arrays are allocated only once
   // the sizes they imply are known to fit the file (a corrupt n cannot exhaust memory).
   std::ifstream in(path, std::ios::binary);
@@ -202,6 +206,7 @@ Snapshot read_snapshot(const std::string& path) {
   struct Entry {
     std::string name;
     std::uint64_t off, bytes;
+    std::uint32_t dtype;
   };
   std::vector<Entry> entries;
   std::vector<std::string> names;
@@ -215,8 +220,9 @@ Snapshot read_snapshot(const std::string& path) {
     if (it == field_dtypes().end()) fail(where + "unknown field name");
     if (std::find(names.begin(), names.end(), name) != names.end()) fail(where + "duplicate field");
     const auto dtype = get<std::uint32_t>(buf, e + 16);
-    if (dtype != it->second)
-      fail(where + "dtype " + std::to_string(dtype) + ", expected " + std::to_string(it->second));
+    if (dtype != it->second && !(name == "rho" && dtype == kF64))
+      fail(where + "dtype " + std::to_string(dtype) + ", expected " + std::to_string(it->second) +
+           (name == "rho" ? " or 4" : ""));
     const auto comps = get<std::uint32_t>(buf, e + 20);
     if (comps != 1) fail(where + "components = " + std::to_string(comps) + ", expected 1");
     const auto off = get<std::uint64_t>(buf, e + 24);
@@ -228,7 +234,7 @@ Snapshot read_snapshot(const std::string& path) {
     for (const Entry& o : entries)
       if (off < o.off + o.bytes && o.off < off + bytes)
         fail(where + "array overlaps that of field '" + o.name + "'");
-    entries.push_back({name, off, bytes});
+    entries.push_back({name, off, bytes, dtype});
     names.push_back(name);
   }
 
@@ -239,8 +245,17 @@ Snapshot read_snapshot(const std::string& path) {
   std::vector<float> p(n, 0.f);
   for (const Entry& e : entries) {
     in.seekg(static_cast<std::streamoff>(e.off));
-    in.read(static_cast<char*>(field_dest(s.particles, p, e.name)), static_cast<std::streamsize>(e.bytes));
-    if (!in) fail("cannot read the array of field '" + e.name + "'");
+    if (e.name == "rho") {  // to rho_dev = rho - rho0, from f32 or f64
+      std::vector<unsigned char> raw(e.bytes);
+      in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(e.bytes));
+      if (!in) fail("cannot read the array of field 'rho'");
+      for (std::uint64_t i = 0; i < n; ++i)
+        s.particles.rho_dev[i] = static_cast<float>(
+            (e.dtype == kF64 ? get<double>(raw, 8 * i) : double(get<float>(raw, 4 * i))) - rho0);
+    } else {
+      in.read(static_cast<char*>(field_dest(s.particles, p, e.name)), static_cast<std::streamsize>(e.bytes));
+      if (!in) fail("cannot read the array of field '" + e.name + "'");
+    }
     s.fields.push_back(e.name);
   }
   if (s.has("p")) s.p = std::move(p);

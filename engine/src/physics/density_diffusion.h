@@ -7,6 +7,7 @@
 // r_ba = r_b - r_a, so Psi_ab . grad_a W_ab = -2 (rho_b - rho_a - rho^H_ab) F, which makes a
 // density bump decay (tested). With grad W = F r the |r|^2 cancels exactly (no eta needed).
 // Applied between fluid-like particles only (types 0, 2, 3; DualSPHysics' Fourtakas mode).
+// rho_b - rho_a is formed from the deviations rho_dev = rho - rho0 (eos.h), exact in float.
 #pragma once
 
 #include "core/types.h"
@@ -29,13 +30,13 @@ struct FourtakasDiffusion {
     return d;
   }
 
-  // One pair's contribution to D_a (Eq. 9, second sum): needs c_a, rho_a, rho_b,
+  // One pair's contribution to D_a (Eq. 9, second sum): needs c_a, dev_a = rho_a - rho0, dev_b,
   // z_ab = z_a - z_b, V_b = m_b/rho_b and the kernel gradient factor F.
   template <class Eos>
-  WCF_HD float term(const Eos& eos, float c_a, float rho_a, float rho_b, float z_ab, float vol_b,
+  WCF_HD float term(const Eos& eos, float c_a, float dev_a, float dev_b, float z_ab, float vol_b,
                     float grad_f) const {
     const float rho_h = eos.hydrostatic_density_difference(z_ab);
-    const float psi_dot_grad = -2.f * (rho_b - rho_a - rho_h) * grad_f;
+    const float psi_dot_grad = -2.f * (dev_b - dev_a - rho_h) * grad_f;
     return delta_h * c_a * vol_b * psi_dot_grad;
   }
 };

@@ -4,6 +4,12 @@
 // Speed of sound c = sqrt(dP/drho): Morris c = c0; Tait c = c0 (rho/rho0)^((gamma-1)/2).
 // Each EOS also gives the hydrostatic density difference used by the Fourtakas density
 // diffusion (Eq. 10), rho^H_ab = rho0 [ (1 + rho0 g z_ab / B)^(1/gamma) - 1 ], z_ab = z_a - z_b.
+//
+// The engine carries density as its deviation from rest, rho_dev = rho - rho0 (docs/engine.md,
+// "Precision"): in float, rho itself resolves only 6e-5 kg/m^3 near 1000 (0.73 Pa at c0 = 109.6
+// m/s), and that rounding, made at every step, drives a circulation in still water at
+// dp = 0.02 m (docs/validation.md). rho_dev of a few kg/m^3 resolves ~1e-7. So the EOS takes
+// and gives rho_dev; the Tait forms use expm1/log1p to keep that resolution.
 #pragma once
 
 #include <cmath>
@@ -26,9 +32,9 @@ struct EosMorris {
     e.rho0_g_over_c02 = static_cast<float>(rho0 * g / (c0 * c0));
     return e;
   }
-  WCF_HD float pressure(float rho) const { return c02 * (rho - rho0); }  // Eq. (12)
-  WCF_HD float density(float p) const { return rho0 + p / c02; }         // inverse of Eq. (12)
-  WCF_HD float sound_speed(float) const { return c0; }
+  WCF_HD float pressure_from_dev(float rho_dev) const { return c02 * rho_dev; }  // Eq. (12)
+  WCF_HD float dev_from_pressure(float p) const { return p / c02; }  // inverse of Eq. (12)
+  WCF_HD float sound_speed_from_dev(float) const { return c0; }
   // gamma = 1, B = c0^2 rho0: rho^H_ab = rho0 g z_ab / c0^2 (exact, linear).
   WCF_HD float hydrostatic_density_difference(float z_ab) const { return rho0_g_over_c02 * z_ab; }
 };
@@ -59,11 +65,15 @@ struct EosTait {
     e.k3 = static_cast<float>(n * (n - 1.0) * (n - 2.0) / 6.0);
     return e;
   }
-  WCF_HD float pressure(float rho) const {  // Eq. (11)
-    return b * (powf(rho / rho0, gamma) - 1.f);
+  // Eq. (11): B [(1 + rho_dev/rho0)^gamma - 1] = B expm1(gamma log1p(rho_dev/rho0)).
+  WCF_HD float pressure_from_dev(float rho_dev) const {
+    return b * expm1f(gamma * log1pf(rho_dev / rho0));
   }
-  WCF_HD float density(float p) const { return rho0 * powf(1.f + p / b, inv_gamma); }
-  WCF_HD float sound_speed(float rho) const { return c0 * powf(rho / rho0, half_gamma_m1); }
+  // Inverse of Eq. (11): rho0 [(1 + p/B)^(1/gamma) - 1].
+  WCF_HD float dev_from_pressure(float p) const { return rho0 * expm1f(inv_gamma * log1pf(p / b)); }
+  WCF_HD float sound_speed_from_dev(float rho_dev) const {
+    return c0 * expf(half_gamma_m1 * log1pf(rho_dev / rho0));
+  }
   // Evaluated per pair, so powf is avoided: for |x| = |rho0 g z_ab / B| <= 0.02 (always the
   // case for z_ab <= 2h unless c0 is tiny) the cubic binomial series is exact to float
   // precision (remainder < 1e-8 relative to rho0); beyond, powf.

@@ -27,19 +27,19 @@ inline const char* fault_name(Fault f) {
 
 struct GuardLimits {
   double xmin, xmax, zmin, zmax;
-  float rho_min, rho_max;
+  float dev_min, dev_max;  // [rho_min, rho_max] - rho0: the density is carried as rho - rho0
 };
 
 // Finite test that works on host and device (x - x is NaN for NaN and +-Inf).
 WCF_HD inline bool finite_value(double v) { return v - v == 0.0; }
 
 WCF_HD inline Fault check_particle(const GuardLimits& g, std::uint8_t type, double x, double z,
-                                   float vx, float vz, float rho) {
+                                   float vx, float vz, float rho_dev) {
   if (!(finite_value(x) && finite_value(z) && finite_value(vx) && finite_value(vz) &&
-        finite_value(rho)))
+        finite_value(rho_dev)))
     return Fault::not_finite;
   if (is_fluid_like(type)) {
-    if (rho < g.rho_min || rho > g.rho_max) return Fault::density_range;
+    if (rho_dev < g.dev_min || rho_dev > g.dev_max) return Fault::density_range;
     if (x < g.xmin || x > g.xmax || z < g.zmin || z > g.zmax) return Fault::left_domain;
   }
   return Fault::none;

@@ -22,8 +22,8 @@ struct ParticleView {
   const double* z;
   const float* vx;  // fixed boundary particles carry v = 0
   const float* vz;
-  const float* rho;
-  const float* p;  // pressure from the EOS (computed before the gather)
+  const float* rho_dev;  // rho - rho0 (eos.h)
+  const float* p;        // pressure from the EOS (computed before the gather)
   const float* c;  // speed of sound from the EOS
   const float* gx;
   const float* gz;
@@ -46,7 +46,8 @@ template <class Phys>
 WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleView& P,
                                                const CellGridView& G, const Phys& ph) {
   const double xa = P.x[a], za = P.z[a];
-  const float vxa = P.vx[a], vza = P.vz[a], rhoa = P.rho[a], pa = P.p[a], ca = P.c[a];
+  const float deva = P.rho_dev[a];
+  const float vxa = P.vx[a], vza = P.vz[a], pa = P.p[a], ca = P.c[a];
   const float support2 = ph.kernel.support2;
   float ax = 0.f, az = 0.f, dcont = 0.f, ddiff = 0.f, mu_max = 0.f;
   std::uint32_t pairs = 0;
@@ -60,11 +61,12 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
     const std::uint8_t tb = P.type[b];
     const float f = ph.kernel.grad_factor(sqrtf(r2));
     const float mb = ph.mass[tb];
-    const float rhob = P.rho[b];
+    const float devb = P.rho_dev[b], rhob = ph.rho0 + devb;
     const float vr = (vxa - P.vx[b]) * dx + (vza - P.vz[b]) * dz;  // v_ab . r_ab
     const float mu = ph.visc.mu(vr, r2);
     const float amu = mu < 0.f ? -mu : mu;
     mu_max = amu > mu_max ? amu : mu_max;
+    const float rhoa = ph.rho0 + deva;
     const float pi = ph.visc.pi(vr, mu, ca, P.c[b], rhoa, rhob) *
                      (is_fluid_like(tb) ? 1.f : ph.visc_boundary_factor);
     const float coef = momentum_pair_coef(mb, pa, P.p[b], rhoa, rhob, pi, f);
@@ -72,14 +74,14 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
     az -= coef * dz;
     const float volb = mb / rhob;
     dcont += continuity_pair(volb, vr, f);
-    if (is_fluid_like(tb)) ddiff += ph.ddt.term(ph.eos, ca, rhoa, rhob, dz, volb, f);
+    if (is_fluid_like(tb)) ddiff += ph.ddt.term(ph.eos, ca, deva, devb, dz, volb, f);
     if (Phys::boundary == BoundaryKind::mdbc && tb == kBoundary && r2 < ph.wall_guard_r2)
       wall_guard_accel(dx, dz, P.gx[b], P.gz[b], vxa, vza, ph.wall_guard, ax, az);  // rare
   });
   InteractionResult r;
   r.ax = ax;
   r.az = az - ph.gravity;
-  r.drho = rhoa * dcont + ddiff;
+  r.drho = (ph.rho0 + deva) * dcont + ddiff;
   r.mu_max = mu_max;
   r.pairs = pairs;
   return r;
@@ -90,7 +92,7 @@ template <class Phys>
 WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const ParticleView& P,
                                                       const CellGridView& G, const Phys& ph) {
   const double xa = P.x[a], za = P.z[a];
-  const float rhoa = P.rho[a];
+  const float rhoa = ph.rho0 + P.rho_dev[a];
   const float support2 = ph.kernel.support2;
   float dcont = 0.f;
   std::uint32_t pairs = 0;
@@ -104,7 +106,7 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
     ++pairs;
     const float f = ph.kernel.grad_factor(sqrtf(r2));
     const float vr = -(P.vx[b] * dx + P.vz[b] * dz);  // (0 - v_b) . r_ab
-    dcont += continuity_pair(ph.mass[tb] / P.rho[b], vr, f);
+    dcont += continuity_pair(ph.mass[tb] / (ph.rho0 + P.rho_dev[b]), vr, f);
   });
   InteractionResult r;
   r.drho = rhoa * dcont;
@@ -112,9 +114,9 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
   return r;
 }
 
-// The arguments of MdbcSums::add for one neighbour of a ghost node.
+// The arguments of MdbcSums::add for one neighbour of a ghost node (dev = rho_b - rho0).
 struct GhostTerm {
-  float vol, rho, dx, dz, w, gwx, gwz;
+  float vol, dev, dx, dz, w, gwx, gwz;
 };
 
 // Term of candidate b at the ghost node (xg, zg); false when accept(type_b) fails or b lies
@@ -132,13 +134,13 @@ WCF_HD inline bool ghost_node_term(double xg, double zg, std::uint32_t b, const 
   const float r = sqrtf(r2);
   const float w = ph.kernel.w(r);
   const float f = ph.kernel.grad_factor(r);
-  const float rhob = P.rho[b];
-  t = GhostTerm{ph.mass[tb] / rhob, rhob, -dx, -dz, w, f * dx, f * dz};
+  const float devb = P.rho_dev[b];
+  t = GhostTerm{ph.mass[tb] / (ph.rho0 + devb), devb, -dx, -dz, w, f * dx, f * dz};
   return true;
 }
 
 WCF_HD inline void add_term(MdbcSums& s, const GhostTerm& t) {
-  s.add(t.vol, t.rho, t.dx, t.dz, t.w, t.gwx, t.gwz);
+  s.add(t.vol, t.dev, t.dx, t.dz, t.w, t.gwx, t.gwz);
 }
 
 // Liu-Liu sums (mdbc.h) at a ghost node (xg, zg) over the neighbours b with accept(type_b):
@@ -162,16 +164,16 @@ WCF_HD inline MdbcSums mdbc_ghost_sums(std::uint32_t a, const ParticleView& P,
                          [](std::uint8_t t) { return is_fluid_like(t); });
 }
 
-// mDBC density of boundary particle a from the sums s at its ghost node (clamped to >= rho0):
-// the step after the gather (shared with the CUDA backend's split gather).
+// mDBC density deviation rho - rho0 of boundary particle a from the sums s at its ghost node
+// (clamped to >= 0): the step after the gather (shared with the CUDA backend's split gather).
 template <class Phys>
 WCF_HD inline float mdbc_density_from_sums(std::uint32_t a, const MdbcSums& s,
                                            const ParticleView& P, const Phys& ph) {
-  const MdbcResult r = mdbc_extrapolate(s, -P.gx[a], -P.gz[a], ph.mdbc_det_min, ph.rho0);
-  return mdbc_clamp(r.rho, ph.rho0);
+  const MdbcResult r = mdbc_extrapolate(s, -P.gx[a], -P.gz[a], ph.mdbc_det_min, 0.f);
+  return mdbc_clamp(r.rho_dev);
 }
 
-// mDBC density of boundary particle a (clamped to >= rho0).
+// mDBC density deviation rho - rho0 of boundary particle a (clamped to >= 0).
 template <class Phys>
 WCF_HD inline float mdbc_boundary_density(std::uint32_t a, const ParticleView& P,
                                           const CellGridView& G, const Phys& ph) {

@@ -10,6 +10,9 @@
 // |det| < det_min: Shepard value sum V rho W / sum V W. No fluid neighbour: rho0.
 // The result is clamped to >= rho0 (no suction from walls; as DualSPHysics) by the caller
 // (mdbc_clamp) so the unclamped extrapolation can be tested.
+// The interpolated field is rho_dev = rho - rho0 (eos.h): the system is linear and its first
+// row reproduces constants, so interpolating rho_dev gives rho_g - rho0 without float round-off
+// of rho ~ 1000 in the sums. V_b uses the full density.
 #pragma once
 
 #include <cmath>
@@ -24,9 +27,9 @@ struct MdbcSums {
   float b[3] = {0, 0, 0};
   int n = 0;  // fluid neighbours of the ghost node
 
-  // Add fluid neighbour b: vol = m_b/rho_b, dx = x_b - x_g, dz = z_b - z_g,
+  // Add fluid neighbour b: vol = m_b/rho_b, dev_b = rho_b - rho0, dx = x_b - x_g, dz = z_b - z_g,
   // w = W(|r_g - r_b|), gwx, gwz = grad_g W components (F (x_g - x_b), F (z_g - z_b)).
-  WCF_HD void add(float vol, float rho_b, float dx, float dz, float w, float gwx, float gwz) {
+  WCF_HD void add(float vol, float dev_b, float dx, float dz, float w, float gwx, float gwz) {
     const float vw = vol * w, vgx = vol * gwx, vgz = vol * gwz;
     a[0] += vw;
     a[1] += dx * vw;
@@ -37,25 +40,26 @@ struct MdbcSums {
     a[6] += vgz;
     a[7] += dx * vgz;
     a[8] += dz * vgz;
-    b[0] += rho_b * vw;
-    b[1] += rho_b * vgx;
-    b[2] += rho_b * vgz;
+    b[0] += dev_b * vw;
+    b[1] += dev_b * vgx;
+    b[2] += dev_b * vgz;
     ++n;
   }
 };
 
 struct MdbcResult {
-  float rho = 0.f;
+  float rho_dev = 0.f;  // rho - rho0 at the particle
   int mode = 0;  // 0 no fluid neighbour, 1 Shepard fallback, 2 first-order corrected
 };
 
-// Density at the boundary particle: (ox, oz) = r_a - r_g = -(gx, gz). Eq. of English et al.
-// (2022); 3x3 solve by Cramer's rule in double precision.
+// Density deviation at the boundary particle: (ox, oz) = r_a - r_g = -(gx, gz). Eq. of English
+// et al. (2022); 3x3 solve by Cramer's rule in double precision. dev_fallback: the value where
+// the ghost node has no fluid neighbour.
 WCF_HD inline MdbcResult mdbc_extrapolate(const MdbcSums& s, float ox, float oz, float det_min,
-                                          float rho_fallback) {
+                                          float dev_fallback) {
   MdbcResult r;
   if (s.n == 0 || !(s.a[0] > 0.f)) {
-    r.rho = rho_fallback;
+    r.rho_dev = dev_fallback;
     r.mode = 0;
     return r;
   }
@@ -63,7 +67,7 @@ WCF_HD inline MdbcResult mdbc_extrapolate(const MdbcSums& s, float ox, float oz,
                a6 = s.a[6], a7 = s.a[7], a8 = s.a[8];
   const double det = a0 * (a4 * a8 - a5 * a7) - a1 * (a3 * a8 - a5 * a6) + a2 * (a3 * a7 - a4 * a6);
   if (fabs(det) < det_min) {
-    r.rho = s.b[0] / s.a[0];
+    r.rho_dev = s.b[0] / s.a[0];
     r.mode = 1;
     return r;
   }
@@ -73,12 +77,12 @@ WCF_HD inline MdbcResult mdbc_extrapolate(const MdbcSums& s, float ox, float oz,
   const double rho_g = (b0 * (a4 * a8 - a5 * a7) - a1 * (b1 * a8 - a5 * b2) + a2 * (b1 * a7 - a4 * b2)) * inv;
   const double drdx = (a0 * (b1 * a8 - a5 * b2) - b0 * (a3 * a8 - a5 * a6) + a2 * (a3 * b2 - b1 * a6)) * inv;
   const double drdz = (a0 * (a4 * b2 - b1 * a7) - a1 * (a3 * b2 - b1 * a6) + b0 * (a3 * a7 - a4 * a6)) * inv;
-  r.rho = static_cast<float>(rho_g + ox * drdx + oz * drdz);
+  r.rho_dev = static_cast<float>(rho_g + ox * drdx + oz * drdz);
   r.mode = 2;
   return r;
 }
 
-// Boundary density is not allowed below rho0 (prevents walls pulling fluid in).
-WCF_HD inline float mdbc_clamp(float rho, float rho0) { return rho < rho0 ? rho0 : rho; }
+// Boundary density is not allowed below rho0, rho_dev below 0 (prevents walls pulling fluid in).
+WCF_HD inline float mdbc_clamp(float rho_dev) { return rho_dev < 0.f ? 0.f : rho_dev; }
 
 }  // namespace wcf

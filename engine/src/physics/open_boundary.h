@@ -15,7 +15,8 @@
 // first-order corrected (Liu & Liu 2006) interpolation of mdbc.h:
 //   rho_a = rho_g + (x_a - x_g) d rho/dx,
 // Shepard where |det| < obc_det_min, hydrostatic from the imposed surface with no fluid
-// neighbour; clamped to [rho_min, rho_max].
+// neighbour; clamped to [rho_min, rho_max]. As everywhere in the engine the density is carried
+// as rho_dev = rho - rho0 (eos.h).
 #pragma once
 
 #include <cstdint>
@@ -50,7 +51,7 @@ struct ObcState {
   float outlet_level;   // surface imposed at the outlet
   ProfileTable current; // U_c(z) imposed at the outlet
   float det_min;        // obc_det_min
-  float rho_min, rho_max;
+  float dev_min, dev_max;  // [rho_min, rho_max] - rho0
   // Flather correction added to the imposed velocity of each zone, uniform over the depth
   // (physics/absorbing_boundary.h; 0 without absorption).
   float absorb_du[2] = {0.f, 0.f};
@@ -227,11 +228,11 @@ WCF_HD inline MdbcSums buffer_ghost_sums(double xg, double zg, const ParticleVie
   return ghost_node_sums(xg, zg, P, G, ph, [](std::uint8_t t) { return t == kFluid; });
 }
 
-// Hydrostatic density under the surface zs (rho0 at and above it).
+// Hydrostatic density deviation rho - rho0 under the surface zs (0 at and above it).
 template <class Eos>
-WCF_HD inline float hydrostatic_density(const Eos& eos, float rho0, float g, float zs, float z) {
+WCF_HD inline float hydrostatic_density_dev(const Eos& eos, float rho0, float g, float zs, float z) {
   const float head = zs - z;
-  return eos.density(head > 0.f ? rho0 * g * head : 0.f);
+  return eos.dev_from_pressure(head > 0.f ? rho0 * g * head : 0.f);
 }
 
 // Extrapolated density of buffer particle a of zone k from the Liu-Liu sums at its ghost node
@@ -244,8 +245,8 @@ WCF_HD inline MdbcResult buffer_density_from_sums(std::uint32_t a, int k, const 
                                                   const MdbcSums& sums) {
   const double xa = P.x[a], za = P.z[a];
   const double xg = buffer_ghost_x(s.zone[k], xa);
-  const float fallback = hydrostatic_density(ph.eos, ph.rho0, ph.gravity,
-                                             zone_surface(s, k, xa), static_cast<float>(za));
+  const float fallback = hydrostatic_density_dev(ph.eos, ph.rho0, ph.gravity,
+                                                 zone_surface(s, k, xa), static_cast<float>(za));
   return mdbc_extrapolate(sums, static_cast<float>(xa - xg), 0.f, s.det_min, fallback);
 }
 
@@ -258,13 +259,13 @@ WCF_HD inline MdbcResult buffer_density_unclamped(std::uint32_t a, int k, const 
   return buffer_density_from_sums(a, k, s, P, ph, sums);
 }
 
-WCF_HD inline float clamp_density(float rho, float lo, float hi) {
-  return rho < lo ? lo : (rho > hi ? hi : rho);
+WCF_HD inline float clamp_density(float dev, float lo, float hi) {
+  return dev < lo ? lo : (dev > hi ? hi : dev);
 }
 
 // Buffer particle state imposed before a force evaluation.
 struct BufferImposed {
-  float vx, vz, rho;
+  float vx, vz, rho_dev;
 };
 
 // From the ghost-node sums of particle a (buffer_density_from_sums).
@@ -276,7 +277,7 @@ WCF_HD inline BufferImposed buffer_impose_from_sums(std::uint32_t a, const ObcSt
   BufferImposed r;
   r.vx = zone_velocity(s, k, P.x[a], P.z[a]);
   r.vz = 0.f;
-  r.rho = clamp_density(buffer_density_from_sums(a, k, s, P, ph, sums).rho, s.rho_min, s.rho_max);
+  r.rho_dev = clamp_density(buffer_density_from_sums(a, k, s, P, ph, sums).rho_dev, s.dev_min, s.dev_max);
   return r;
 }
 

@@ -31,15 +31,15 @@ namespace wcf {
 // corrections); the inlet frame is filled by the caller.
 WCF_HD inline void obc_state_fields(const BufferZone& inlet, const BufferZone& outlet,
                                     float outlet_level, const ProfileTable& current, float det_min,
-                                    float rho_min, float rho_max, float du_inlet, float du_outlet,
+                                    float dev_min, float dev_max, float du_inlet, float du_outlet,
                                     ObcState& s) {
   s.zone[0] = inlet;
   s.zone[1] = outlet;
   s.outlet_level = outlet_level;
   s.current = current;
   s.det_min = det_min;
-  s.rho_min = rho_min;
-  s.rho_max = rho_max;
+  s.dev_min = dev_min;
+  s.dev_max = dev_max;
   s.absorb_du[0] = du_inlet;
   s.absorb_du[1] = du_outlet;
 }
@@ -94,8 +94,8 @@ inline ObcState obc_state_host(const RunConfig& cfg, const BufferZone zones[2],
     still_water_frame(static_cast<float>(cfg.still_water_level), s.inlet);
   obc_state_fields(zones[0], zones[1], static_cast<float>(cfg.outlet_level),
                    in.has_current ? in.current.table() : ProfileTable{},
-                   static_cast<float>(cfg.obc_det_min), static_cast<float>(cfg.rho_min),
-                   static_cast<float>(cfg.rho_max), static_cast<float>(du[0]),
+                   static_cast<float>(cfg.obc_det_min), static_cast<float>(cfg.rho_min - cfg.rho0),
+                   static_cast<float>(cfg.rho_max - cfg.rho0), static_cast<float>(du[0]),
                    static_cast<float>(du[1]), s);
   return s;
 }
@@ -142,7 +142,7 @@ ObcSetup setup_open_boundary_particles(const RunConfig& cfg, const OpenBoundaryI
   const double du0[2] = {0.0, 0.0};
   const ObcState st = obc_state_host(cfg, r.zones, in, 0.0, du0);
   auto hydrostatic = [&](float zs, double z) {
-    return hydrostatic_density(eos, rho0, gravity, zs, static_cast<float>(z));
+    return hydrostatic_density_dev(eos, rho0, gravity, zs, static_cast<float>(z));
   };
   const int layers = cfg.buffer_layers;
   for (int k = 0; k < 2; ++k) {

@@ -7,7 +7,7 @@
 // * kernel mass sum  sigma(r) = sum_b m_b W(|r - r_b|, h)   (Eq. 2 with A = 1: the SPH density);
 // * velocity at r: first-order corrected kernel interpolation, the kernel-weighted linear fit
 //       sum_b V_b W [1, d_b][1, d_b]^T (v0, h grad v) = sum_b V_b W [1, d_b] v_b,
-//   d_b = (r_b - r) / h, V_b = m_b / rho_b; v0 is reported. Exact for any linear field where
+//   d_b = (r_b - r) / h, V_b = m_b / (rho0 + rho_dev_b); v0 is reported. Exact for any linear field where
 //   the neighbours span two dimensions. Where det(M / sum V W) < det_min (postproc's
 //   LINEAR_FIT_DET_MIN = 1e-3) the Shepard average sum V v W / sum V W is used; no fluid
 //   neighbour: NaN (mode 0);
@@ -45,22 +45,25 @@ struct ProbeCloud {
   const double* z = nullptr;
   const float* vx = nullptr;
   const float* vz = nullptr;
-  const float* rho = nullptr;
-  double mass = 0;  // fluid particle mass m [kg/m]
+  const float* rho_dev = nullptr;  // rho - rho0
+  double mass = 0;                 // fluid particle mass m [kg/m]
+  double rho0 = 0;
   CellGridView grid;
 };
 
 // The cloud of a host particle set (the CPU backend and the tests); grid: a cell list built from
 // ps's current positions.
-inline ProbeCloud probe_cloud(const ParticleSet& ps, double mass, const CellGridView& grid) {
+inline ProbeCloud probe_cloud(const ParticleSet& ps, double mass, double rho0,
+                              const CellGridView& grid) {
   ProbeCloud c;
   c.type = ps.type.data();
   c.x = ps.x.data();
   c.z = ps.z.data();
   c.vx = ps.vx.data();
   c.vz = ps.vz.data();
-  c.rho = ps.rho.data();
+  c.rho_dev = ps.rho_dev.data();
   c.mass = mass;
+  c.rho0 = rho0;
   c.grid = grid;
   return c;
 }
@@ -110,7 +113,7 @@ WCF_HD inline ProbeVelocity probe_velocity(const ProbeCloud& c, const WendlandKe
     const double dx = c.x[b] - x, dz = c.z[b] - z;
     const double r2 = dx * dx + dz * dz;
     if (!(r2 < r2max)) return;
-    const double vw = c.mass / c.rho[b] * k.w(static_cast<float>(sqrt(r2)));
+    const double vw = c.mass / (c.rho0 + c.rho_dev[b]) * k.w(static_cast<float>(sqrt(r2)));
     const double ex = dx * inv_h, ez = dz * inv_h;
     m[0] += vw;
     m[1] += vw * ex;

@@ -62,8 +62,8 @@ class SolverCpu final : public Solver {
     lim_.xmax = cfg.domain_xmax;
     lim_.zmin = cfg.domain_zmin;
     lim_.zmax = cfg.domain_zmax;
-    lim_.rho_min = static_cast<float>(cfg.rho_min);
-    lim_.rho_max = static_cast<float>(cfg.rho_max);
+    lim_.dev_min = static_cast<float>(cfg.rho_min - cfg.rho0);
+    lim_.dev_max = static_cast<float>(cfg.rho_max - cfg.rho0);
     obc_ = kHaveOpenBoundaries && cfg.open_boundaries;
     if (obc_on()) setup_open_boundaries();
     if (obc_on()) setup_absorption();
@@ -99,16 +99,16 @@ class SolverCpu final : public Solver {
     for (Index a = 0; a < n; ++a) {
       if (ps_.type[a] == kBoundary) {
         if constexpr (Phys::boundary == BoundaryKind::dbc)
-          ps_.rho[a] = mdbc_clamp(symplectic_predictor_rho(rho0_[a], drho_[a], dt), ph_.rho0);
+          ps_.rho_dev[a] = mdbc_clamp(symplectic_predictor_dev(dev0_[a], drho_[a], dt));
         continue;
       }
-      const KinematicState s0{x0_[a], z0_[a], vx0_[a], vz0_[a], rho0_[a]};
+      const KinematicState s0{x0_[a], z0_[a], vx0_[a], vz0_[a], dev0_[a]};
       const KinematicState s = symplectic_predictor(s0, ax_[a], az_[a], drho_[a], dt);
       ps_.x[a] = s.x;
       ps_.z[a] = s.z;
       ps_.vx[a] = s.vx;
       ps_.vz[a] = s.vz;
-      ps_.rho[a] = s.rho;
+      ps_.rho_dev[a] = s.rho_dev;
     }
 
     // ---- corrector: forces at t^{n+1/2}; cell list rebuilt (particles moved)
@@ -120,18 +120,18 @@ class SolverCpu final : public Solver {
     for (Index a = 0; a < n; ++a) {
       if (ps_.type[a] == kBoundary) {
         if constexpr (Phys::boundary == BoundaryKind::dbc)
-          ps_.rho[a] = mdbc_clamp(
-              symplectic_corrector_rho(rho0_[a], drho_[a], ps_.rho[a], dt), ph_.rho0);
+          ps_.rho_dev[a] = mdbc_clamp(
+              symplectic_corrector_dev(ph_.rho0, dev0_[a], drho_[a], ps_.rho_dev[a], dt));
         continue;
       }
-      const KinematicState s0{x0_[a], z0_[a], vx0_[a], vz0_[a], rho0_[a]};
+      const KinematicState s0{x0_[a], z0_[a], vx0_[a], vz0_[a], dev0_[a]};
       const KinematicState s =
-          symplectic_corrector(s0, ax_[a], az_[a], drho_[a], ps_.rho[a], dt);
+          symplectic_corrector(s0, ax_[a], az_[a], drho_[a], ph_.rho0, ps_.rho_dev[a], dt);
       ps_.x[a] = s.x;
       ps_.z[a] = s.z;
       ps_.vx[a] = s.vx;
       ps_.vz[a] = s.vz;
-      ps_.rho[a] = s.rho;
+      ps_.rho_dev[a] = s.rho_dev;
     }
     if (kHaveDamping && damping_on_) apply_damping_zone(dt);  // Eqs. (31)-(32)
     if (obc_on()) advance_inactive(t_ + 0.5 * dt, dt);
@@ -151,7 +151,7 @@ class SolverCpu final : public Solver {
   bool supports_probes() const override { return true; }
   void sample_probes(const std::vector<ProbeSpec>& probes, std::vector<double>& out) override {
     probe_cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
-    const ProbeCloud c = probe_cloud(ps_, cfg_.mass_fluid, probe_cells_.view());
+    const ProbeCloud c = probe_cloud(ps_, cfg_.mass_fluid, cfg_.rho0, probe_cells_.view());
     const WendlandKernel2D k = WendlandKernel2D::make(cfg_.h);
     const ProbeMethod pm;
     std::vector<std::size_t> offset(probes.size() + 1, 0);
@@ -176,7 +176,7 @@ class SolverCpu final : public Solver {
     p.resize(ps_.size());
     const Index n = static_cast<Index>(ps_.size());
 #pragma omp parallel for schedule(static)
-    for (Index a = 0; a < n; ++a) p[a] = ph_.eos.pressure(ps_.rho[a]);
+    for (Index a = 0; a < n; ++a) p[a] = ph_.eos.pressure_from_dev(ps_.rho_dev[a]);
   }
 
   void evaluate_forces(InteractionFields& out) override {
@@ -188,7 +188,7 @@ class SolverCpu final : public Solver {
     out.ax = ax_;
     out.az = az_;
     out.drho = drho_;
-    out.rho = ps_.rho;
+    out.rho_dev = ps_.rho_dev;
     out.pairs = pairs;
     out.mu_max = tt.mu_max;
     out.acc_max = tt.acc_max;
@@ -222,7 +222,6 @@ class SolverCpu final : public Solver {
     s.last_dt = absorb_dt_;
     for (int k = 0; k < 2; ++k) {
       s.absorb_h0[k] = h0_[k];
-      s.absorb_target0[k] = target0_[k];
     }
   }
 
@@ -262,7 +261,6 @@ class SolverCpu final : public Solver {
     absorb_dt_ = s.last_dt;
     for (int k = 0; k < 2; ++k) {
       h0_[k] = s.absorb_h0[k];
-      target0_[k] = s.absorb_target0[k];
     }
     resize_work(ps_.size());
     if (obc_on()) index_buffers();
@@ -274,12 +272,12 @@ class SolverCpu final : public Solver {
 
   ParticleView view() const {
     return ParticleView{ps_.type.data(), ps_.x.data(), ps_.z.data(), ps_.vx.data(),
-                        ps_.vz.data(),   ps_.rho.data(), p_.data(), c_.data(),
+                        ps_.vz.data(),   ps_.rho_dev.data(), p_.data(), c_.data(),
                         ps_.gx.data(),   ps_.gz.data()};
   }
 
   void resize_work(std::size_t n) {
-    for (auto* v : {&vx0_, &vz0_, &rho0_, &p_, &c_, &ax_, &az_, &drho_}) v->resize(n);
+    for (auto* v : {&vx0_, &vz0_, &dev0_, &p_, &c_, &ax_, &az_, &drho_}) v->resize(n);
     x0_.resize(n);
     z0_.resize(n);
   }
@@ -298,7 +296,7 @@ class SolverCpu final : public Solver {
     parallel_permute(ps_.z, order, s_f64_);
     parallel_permute(ps_.vx, order, s_f32_);
     parallel_permute(ps_.vz, order, s_f32_);
-    parallel_permute(ps_.rho, order, s_f32_);
+    parallel_permute(ps_.rho_dev, order, s_f32_);
     parallel_permute(ps_.gx, order, s_f32_);
     parallel_permute(ps_.gz, order, s_f32_);
     cells_.set_identity_order();
@@ -356,11 +354,10 @@ class SolverCpu final : public Solver {
     strips_[1] = AbsorbingStrip{cfg_.outlet_strip_end, -1.0, cfg_.absorption_strip};
     strip_heights(h0_);
     // The flume starts at rest: H(0) is the still level whatever the theory has over the strip at
-    // t = 0 (a regular wave fills the theory's flume from t = 0), so the reference target is 0.
-    // (Taking the theory's eta_target(0) biased a strip ahead of the outlet by that value for the
-    // whole run: -4 cm and a reversed outlet flow under a regular wave, tests/integration/
-    // test_inlet_reversal.py.)
-    target0_[0] = target0_[1] = 0.0;
+    // t = 0 (a regular wave fills the theory's flume from t = 0), so eta is measured from H(0) and
+    // compared with eta_target itself. (Taking the theory's eta_target(0) as the reference biased a
+    // strip ahead of the outlet by that value for the whole run: -4 cm and a reversed outlet flow
+    // under a regular wave, tests/integration/test_inlet_reversal.py.)
   }
 
   // Before each step (after the life cycle): measure both levels, low-pass them over the step
@@ -373,8 +370,8 @@ class SolverCpu final : public Solver {
     const double tau[2] = {cfg_.absorption_tau, cfg_.outlet_absorption_tau};
     for (int k = 0; k < 2; ++k) {
       if (!absorb_[k]) continue;
-      // eta - eta_target, with eta = H - H(0) (+ target0 = 0: the still level at t = 0)
-      const double raw = (h[k] - h0_[k]) - (target[k] - target0_[k]);
+      // eta - eta_target, with eta = H - H(0) (the still level at t = 0)
+      const double raw = (h[k] - h0_[k]) - target[k];
       counters_.eta_raw[k] = raw;
       counters_.eta_filtered[k] =
           low_pass(counters_.eta_filtered[k], raw, absorb_dt_, tau[k]);
@@ -385,8 +382,8 @@ class SolverCpu final : public Solver {
 
   static bool is_buffer(std::uint8_t t) { return t == kInlet || t == kOutlet; }
 
-  float hydrostatic(float zs, double z) const {
-    return hydrostatic_density(ph_.eos, ph_.rho0, ph_.gravity, zs, static_cast<float>(z));
+  float hydrostatic(float zs, double z) const {  // rho - rho0
+    return hydrostatic_density_dev(ph_.eos, ph_.rho0, ph_.gravity, zs, static_cast<float>(z));
   }
 
   // At start (physics/open_boundary_setup.h, shared with the CUDA backend): zone geometry and
@@ -450,7 +447,7 @@ class SolverCpu final : public Solver {
       } else if (d.action == kObcActivate) {
         inactive_.vx[r] = zone_velocity(st, d.zone, inactive_.x[r], inactive_.z[r]);
         inactive_.vz[r] = 0.f;
-        inactive_.rho[r] = hydrostatic(zone_surface(st, d.zone, inactive_.x[r]), inactive_.z[r]);
+        inactive_.rho_dev[r] = hydrostatic(zone_surface(st, d.zone, inactive_.x[r]), inactive_.z[r]);
         pending_.append_from(inactive_, r);
         continue;
       }
@@ -488,7 +485,7 @@ class SolverCpu final : public Solver {
           if (!site_free(k, xs, zs)) break;
           ParticleSet& dst = zs < zone_surface(st, k, xs) ? pending_ : inactive_;
           dst.push_back(new_id(), type_of_zone(k), xs, zs, zone_velocity(st, k, xs, zs), 0.f,
-                        ps_.rho[a]);
+                        ps_.rho_dev[a]);
           occupied_.push_back({xs, zs, k});
           ++created_;
           break;
@@ -555,11 +552,11 @@ class SolverCpu final : public Solver {
       const BufferImposed r = buffer_impose(a, st, P, G, ph_);
       ps_.vx[a] = r.vx;
       ps_.vz[a] = r.vz;
-      ps_.rho[a] = r.rho;
+      ps_.rho_dev[a] = r.rho_dev;
       if (corrector) {
         vx0_[a] = r.vx;
         vz0_[a] = r.vz;
-        rho0_[a] = r.rho;
+        dev0_[a] = r.rho_dev;
       }
     }
   }
@@ -590,15 +587,15 @@ class SolverCpu final : public Solver {
 #pragma omp parallel for schedule(dynamic, 512)
       for (Index a = 0; a < n; ++a) {
         if (ps_.type[a] == kBoundary)
-          ps_.rho[a] = mdbc_boundary_density(static_cast<std::uint32_t>(a), P, G, ph_);
+          ps_.rho_dev[a] = mdbc_boundary_density(static_cast<std::uint32_t>(a), P, G, ph_);
       }
     }
     float c_max = 0.f;
 #pragma omp parallel for schedule(static) reduction(max : c_max)
     for (Index a = 0; a < n; ++a) {
-      const float rho = ps_.rho[a];
-      p_[a] = ph_.eos.pressure(rho);
-      const float c = ph_.eos.sound_speed(rho);
+      const float dev = ps_.rho_dev[a];
+      p_[a] = ph_.eos.pressure_from_dev(dev);
+      const float c = ph_.eos.sound_speed_from_dev(dev);
       c_[a] = c;
       if (is_fluid_like(ps_.type[a]) && c > c_max) c_max = c;
     }
@@ -651,11 +648,11 @@ class SolverCpu final : public Solver {
     parallel_copy(ps_.z, z0_);
     parallel_copy(ps_.vx, vx0_);
     parallel_copy(ps_.vz, vz0_);
-    parallel_copy(ps_.rho, rho0_);
+    parallel_copy(ps_.rho_dev, dev0_);
   }
 
   void fill_instability(Instability& in, std::size_t a, Fault f, double dt) const {
-    in = instability_of(ps_, a, f, t_, step_, dt);
+    in = instability_of(ps_, a, f, cfg_.rho0, t_, step_, dt);
   }
 
   // The particle with the largest acceleration limits dt: report it.
@@ -680,7 +677,7 @@ class SolverCpu final : public Solver {
 #pragma omp parallel for schedule(static) reduction(min : bad)
     for (Index a = 0; a < n; ++a) {
       if (check_particle(lim_, ps_.type[a], ps_.x[a], ps_.z[a], ps_.vx[a], ps_.vz[a],
-                         ps_.rho[a]) != Fault::none &&
+                         ps_.rho_dev[a]) != Fault::none &&
           a < bad)
         bad = a;
     }
@@ -689,7 +686,7 @@ class SolverCpu final : public Solver {
     rep.failed = true;
     fill_instability(rep.instability, a,
                      check_particle(lim_, ps_.type[a], ps_.x[a], ps_.z[a], ps_.vx[a],
-                                    ps_.vz[a], ps_.rho[a]),
+                                    ps_.vz[a], ps_.rho_dev[a]),
                      rep.dt);
   }
 
@@ -716,11 +713,11 @@ class SolverCpu final : public Solver {
   OpenBoundaryCounters counters_;
   bool absorbing_ = false, absorb_[2] = {false, false};
   AbsorbingStrip strips_[2];
-  double h0_[2] = {0, 0}, target0_[2] = {0, 0};
+  double h0_[2] = {0, 0};
   double absorb_dt_ = 0;  // step just taken (0 before the first)
   // state at t^n (symplectic scheme) and per-evaluation work arrays
   std::vector<double> x0_, z0_;
-  std::vector<float> vx0_, vz0_, rho0_, p_, c_, ax_, az_, drho_;
+  std::vector<float> vx0_, vz0_, dev0_, p_, c_, ax_, az_, drho_;
   // reorder scratch (reused; no allocation in the time loop)
   std::vector<std::uint32_t> s_u32_;
   std::vector<std::uint8_t> s_u8_;

@@ -62,8 +62,8 @@ void make_tank(double L, double d, double dp, double c0, RunConfig& c, ParticleS
   c.dt_out = 1e30;
   c.output_fields = {"x", "z", "vx", "vz", "rho"};
   const EosMorris eos = EosMorris::make(c.rho0, c.c0, c.gravity);
-  auto rho_at = [&](double z) {
-    return eos.density(static_cast<float>(c.rho0 * c.gravity * std::max(0.0, d - z)));
+  auto dev_at = [&](double z) {  // hydrostatic rho - rho0
+    return eos.dev_from_pressure(static_cast<float>(c.rho0 * c.gravity * std::max(0.0, d - z)));
   };
   ps = ParticleSet{};
   const long nx = std::lround(L / dp), nz = std::lround(d / dp), nw = std::lround(top / dp);
@@ -72,14 +72,14 @@ void make_tank(double L, double d, double dp, double c0, RunConfig& c, ParticleS
   for (long j = 0; j < nz; ++j)
     for (long i = 0; i < nx; ++i) {
       const double z = (j + 0.5) * dp;
-      ps.push_back(id++, kFluid, (i + 0.5) * dp, z, 0.f, 0.f, rho_at(z));
+      ps.push_back(id++, kFluid, (i + 0.5) * dp, z, 0.f, 0.f, dev_at(z));
     }
   auto wall = [&](double x, double z) {
     float gx = 0.f, gz = 0.f;
     if (x < 0) gx = static_cast<float>(-2.0 * x);
     if (x > L) gx = static_cast<float>(2.0 * (L - x));
     if (z < 0) gz = static_cast<float>(-2.0 * z);
-    ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, rho_at(z), gx, gz);
+    ps.push_back(id++, kBoundary, x, z, 0.f, 0.f, dev_at(z), gx, gz);
   };
   for (int k = 0; k < layers; ++k)
     for (long i = -layers; i < nx + layers; ++i) wall((i + 0.5) * dp, -(k + 0.5) * dp);

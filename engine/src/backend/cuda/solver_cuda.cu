@@ -178,16 +178,16 @@ struct StepRecord {
 
 constexpr unsigned int kNoParticle = 0xffffffffu;
 
-// Kinematic state arrays (x, z double; v, rho float).
+// Kinematic state arrays (x, z double; v, rho_dev float).
 struct Kin {
   DeviceArray<double> x, z;
-  DeviceArray<float> vx, vz, rho;
+  DeviceArray<float> vx, vz, rho_dev;
   void allocate(std::size_t n) {
     x.allocate(n);
     z.allocate(n);
     vx.allocate(n);
     vz.allocate(n);
-    rho.allocate(n);
+    rho_dev.allocate(n);
   }
 };
 // Fields that only move with the sort.
@@ -252,10 +252,10 @@ __global__ void permute_kernel(std::uint32_t n, std::uint32_t ncells, const std:
                                const std::uint32_t* skeys, std::uint32_t* start,
                                const double* __restrict__ x, const double* __restrict__ z,
                                const float* __restrict__ vx, const float* __restrict__ vz,
-                               const float* __restrict__ rho, const std::uint32_t* __restrict__ id,
+                               const float* __restrict__ rho_dev, const std::uint32_t* __restrict__ id,
                                const std::uint8_t* __restrict__ type,
                                const float* __restrict__ gx, const float* __restrict__ gz,
-                               double* sx, double* sz, float* svx, float* svz, float* srho,
+                               double* sx, double* sz, float* svx, float* svz, float* srho_dev,
                                std::uint32_t* sid, std::uint8_t* stype, float* sgx, float* sgz,
                                float* p, float* c, Phys ph, Control* ctl) {
   if (ctl->stop) return;
@@ -266,14 +266,14 @@ __global__ void permute_kernel(std::uint32_t n, std::uint32_t ncells, const std:
   sz[i] = z[j];
   svx[i] = vx[j];
   svz[i] = vz[j];
-  const float r = rho[j];
-  srho[i] = r;
+  const float r = rho_dev[j];
+  srho_dev[i] = r;
   sid[i] = id[j];
   stype[i] = type[j];
   sgx[i] = gx[j];
   sgz[i] = gz[j];
-  p[i] = ph.eos.pressure(r);
-  c[i] = ph.eos.sound_speed(r);
+  p[i] = ph.eos.pressure_from_dev(r);
+  c[i] = ph.eos.sound_speed_from_dev(r);
   write_cell_starts(i, n, ncells, skeys, start, ctl);
 }
 
@@ -286,13 +286,13 @@ __global__ void cell_start_kernel(std::uint32_t n, std::uint32_t ncells, const s
 }
 
 template <class Phys>
-__global__ void eos_kernel(std::uint32_t n, const float* rho, float* p, float* c, Phys ph,
+__global__ void eos_kernel(std::uint32_t n, const float* rho_dev, float* p, float* c, Phys ph,
                            const Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= n) return;
-  p[a] = ph.eos.pressure(rho[a]);
-  c[a] = ph.eos.sound_speed(rho[a]);
+  p[a] = ph.eos.pressure_from_dev(rho_dev[a]);
+  c[a] = ph.eos.sound_speed_from_dev(rho_dev[a]);
 }
 
 // Compact index lists of the active slots [0, n_act) after a sort (docs/performance.md
@@ -332,7 +332,7 @@ __global__ void lists_kernel(std::uint32_t n, const std::uint8_t* type, std::uin
 // any grid size covers it.
 template <class Phys>
 __global__ void mdbc_kernel(const std::uint32_t* list, const unsigned int* count, ParticleView P,
-                            CellGridView G, float* rho, float* p, float* c, Phys ph,
+                            CellGridView G, float* rho_dev, float* p, float* c, Phys ph,
                             const Control* ctl) {
   if (ctl->stop) return;
   const unsigned int m = *count;
@@ -340,9 +340,9 @@ __global__ void mdbc_kernel(const std::uint32_t* list, const unsigned int* count
     const std::uint32_t a = list[i];
     if (P.type[a] != kBoundary) continue;  // (never: the list holds boundary slots only)
     const float r = mdbc_boundary_density(a, P, G, ph);
-    rho[a] = r;
-    p[a] = ph.eos.pressure(r);
-    c[a] = ph.eos.sound_speed(r);
+    rho_dev[a] = r;
+    p[a] = ph.eos.pressure_from_dev(r);
+    c[a] = ph.eos.sound_speed_from_dev(r);
   }
 }
 
@@ -404,7 +404,7 @@ __device__ inline CandidateRows candidate_rows(const CellGridView& G, double x, 
 // Terms of the kPB particles of a block (plain arrays: no initialisers in shared memory).
 template <int kPB>
 struct GhostTerms {
-  float v[7][kGhostCap][kPB];  // vol, rho, dx, dz, w, gwx, gwz
+  float v[7][kGhostCap][kPB];  // vol, rho_dev, dx, dz, w, gwx, gwz
   std::uint8_t ok[kGhostCap][kPB];
 };
 
@@ -425,7 +425,7 @@ __device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double
     sh.ok[pos][l] = ok ? 1 : 0;
     if (ok) {
       sh.v[0][pos][l] = t.vol;
-      sh.v[1][pos][l] = t.rho;
+      sh.v[1][pos][l] = t.dev;
       sh.v[2][pos][l] = t.dx;
       sh.v[3][pos][l] = t.dz;
       sh.v[4][pos][l] = t.w;
@@ -463,13 +463,13 @@ struct AcceptFluid {
 
 // mdbc_kernel with the split gather (above): blocks of kGhostHelpers kPB threads over chunks
 // of kPB list entries, a grid-stride loop up to *count (the same bound for the whole block, as
-// the barriers need). Helper 0 writes rho, p, c as mdbc_kernel (mdbc_density_from_sums, the
+// the barriers need). Helper 0 writes rho_dev, p, c as mdbc_kernel (mdbc_density_from_sums, the
 // tail of mdbc_boundary_density) at the ghost node of mdbc_ghost_sums.
 template <class Phys, int kPB>
 __global__ void __launch_bounds__(kGhostHelpers * kPB) mdbc_split_kernel(const std::uint32_t* list,
                                                                          const unsigned int* count,
                                                                          ParticleView P, CellGridView G,
-                                                                         float* rho, float* p, float* c,
+                                                                         float* rho_dev, float* p, float* c,
                                                                          Phys ph, const Control* ctl) {
   if (ctl->stop) return;
   __shared__ GhostTerms<kPB> sh;
@@ -483,9 +483,9 @@ __global__ void __launch_bounds__(kGhostHelpers * kPB) mdbc_split_kernel(const s
     const MdbcSums s = split_ghost_sums(sh, on, xg, zg, P, G, ph, AcceptFluidLike{}, j, l);
     if (j == 0 && on) {
       const float r = mdbc_density_from_sums(a, s, P, ph);
-      rho[a] = r;
-      p[a] = ph.eos.pressure(r);
-      c[a] = ph.eos.sound_speed(r);
+      rho_dev[a] = r;
+      p[a] = ph.eos.pressure_from_dev(r);
+      c[a] = ph.eos.sound_speed_from_dev(r);
     }
     __syncthreads();  // (the terms are reused by the next chunk)
   }
@@ -556,13 +556,16 @@ __device__ inline CellGridView one_row(const CellGridView& G, int row) {
   return g;
 }
 
-// WCF_SPLIT_MIN_BLOCKS: optional minimum resident blocks per SM for the split gather (a build
-// switch for benchmarking register limits; unset = the compiler's choice).
-#ifdef WCF_SPLIT_MIN_BLOCKS
-#define WCF_SPLIT_BOUNDS(t) __launch_bounds__(t, WCF_SPLIT_MIN_BLOCKS)
-#else
-#define WCF_SPLIT_BOUNDS(t) __launch_bounds__(t)
+// WCF_SPLIT_MIN_BLOCKS: minimum resident blocks per SM for the split gather, 6 by default (192
+// threads each: at most 56 registers). Left to itself the compiler gave the paper's physics
+// (Morris, Fourtakas, mDBC) 60 registers once the density became rho - rho0 (5 blocks per SM,
+// about 10 % slower, docs/performance.md); with the bound it fits 56 with no spill (`nvcc
+// -Xptxas -v`), and so do the other seven instantiations. A build switch for benchmarking register
+// limits (7 was tried: 40 registers, 44 B spill, slower).
+#ifndef WCF_SPLIT_MIN_BLOCKS
+#define WCF_SPLIT_MIN_BLOCKS 6
 #endif
+#define WCF_SPLIT_BOUNDS(t) __launch_bounds__(t, WCF_SPLIT_MIN_BLOCKS)
 template <class Phys, int kPB>
 __global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t n_cap, ParticleView P,
                                                                     CellGridView G, Phys ph,
@@ -679,11 +682,11 @@ __global__ void dt_kernel(Control* ctl, double cfl, double h, double c0, StepRec
 
 struct SavedView {
   const double *x, *z;
-  const float *vx, *vz, *rho;
+  const float *vx, *vz, *rho_dev;
 };
 struct CurView {
   double *x, *z;
-  float *vx, *vz, *rho;
+  float *vx, *vz, *rho_dev;
 };
 
 // Predictor (physics/symplectic.h) into the current arrays; moves the sorted static fields
@@ -710,11 +713,11 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
     C.z[a] = S.z[a];
     C.vx[a] = S.vx[a];
     C.vz[a] = S.vz[a];
-    C.rho[a] = S.rho[a];
+    C.rho_dev[a] = S.rho_dev[a];
     keys[a] = a < ctl->n_live ? ncells : ncells + 1;
     return;
   }
-  float rho;
+  float rho_dev;
   double x, z;
   if (t == kBoundary) {
     x = S.x[a];
@@ -722,23 +725,23 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
     C.vx[a] = 0.f;
     C.vz[a] = 0.f;
     if constexpr (Phys::boundary == BoundaryKind::dbc)
-      rho = mdbc_clamp(symplectic_predictor_rho(S.rho[a], drho[a], dt), ph.rho0);
+      rho_dev = mdbc_clamp(symplectic_predictor_dev(S.rho_dev[a], drho[a], dt));
     else
-      rho = S.rho[a];
+      rho_dev = S.rho_dev[a];
   } else {
-    const KinematicState s0{S.x[a], S.z[a], S.vx[a], S.vz[a], S.rho[a]};
+    const KinematicState s0{S.x[a], S.z[a], S.vx[a], S.vz[a], S.rho_dev[a]};
     const KinematicState s = symplectic_predictor(s0, ax[a], az[a], drho[a], dt);
     x = s.x;
     z = s.z;
     C.vx[a] = s.vx;
     C.vz[a] = s.vz;
-    rho = s.rho;
+    rho_dev = s.rho_dev;
   }
   C.x[a] = x;
   C.z[a] = z;
-  C.rho[a] = rho;
-  p[a] = ph.eos.pressure(rho);
-  c[a] = ph.eos.sound_speed(rho);
+  C.rho_dev[a] = rho_dev;
+  p[a] = ph.eos.pressure_from_dev(rho_dev);
+  c[a] = ph.eos.sound_speed_from_dev(rho_dev);
   keys[a] = static_cast<std::uint32_t>(G.cell_index(x, z));
 }
 
@@ -770,33 +773,33 @@ __global__ void corrector_kernel(std::uint32_t n, SavedView S, CurView C, const 
     return;
   }
   double x, z;
-  float vx, vz, rho;
+  float vx, vz, rho_dev;
   if (t == kBoundary) {
     x = C.x[a];
     z = C.z[a];
     vx = 0.f;
     vz = 0.f;
-    rho = C.rho[a];
+    rho_dev = C.rho_dev[a];
     if constexpr (Phys::boundary == BoundaryKind::dbc) {
-      rho = mdbc_clamp(symplectic_corrector_rho(S.rho[a], drho[a], rho, dt), ph.rho0);
-      C.rho[a] = rho;
+      rho_dev = mdbc_clamp(symplectic_corrector_dev(ph.rho0, S.rho_dev[a], drho[a], rho_dev, dt));
+      C.rho_dev[a] = rho_dev;
     }
   } else {
-    const KinematicState s0{S.x[a], S.z[a], S.vx[a], S.vz[a], S.rho[a]};
-    const KinematicState s = symplectic_corrector(s0, ax[a], az[a], drho[a], C.rho[a], dt);
+    const KinematicState s0{S.x[a], S.z[a], S.vx[a], S.vz[a], S.rho_dev[a]};
+    const KinematicState s = symplectic_corrector(s0, ax[a], az[a], drho[a], ph.rho0, C.rho_dev[a], dt);
     x = s.x;
     z = s.z;
     vx = s.vx;
     vz = s.vz;
-    rho = s.rho;
+    rho_dev = s.rho_dev;
     if (damp.on && t == kFluid) apply_damping(damp.zone, x, dt, vx, vz);
     C.x[a] = x;
     C.z[a] = z;
     C.vx[a] = vx;
     C.vz[a] = vz;
-    C.rho[a] = rho;
+    C.rho_dev[a] = rho_dev;
   }
-  if (check_particle(lim, t, x, z, vx, vz, rho) != Fault::none) atomicMin(&ctl->bad, a);
+  if (check_particle(lim, t, x, z, vx, vz, rho_dev) != Fault::none) atomicMin(&ctl->bad, a);
 }
 
 // End of a step: advance t and the counter, write the record, decide whether to stop.
@@ -848,13 +851,13 @@ struct ObcParams {
   bool has_inlet = false;
   InletSeriesView series;  // device memory
   ProfileTable current;    // device memory
-  float still_water_level = 0, outlet_level = 0, det_min = 0, rho_min = 0, rho_max = 0;
+  float still_water_level = 0, outlet_level = 0, det_min = 0, dev_min = 0, dev_max = 0;  // [rho_min, rho_max] - rho0
   double refill_r = 0;     // kObcRefillGap * dp
   std::uint32_t ncells = 0;
   // absorbing open boundaries (CPU setup_absorption / update_absorption)
   bool absorb[2] = {false, false};
   AbsorbingStrip strip[2];
-  double h0[2] = {0, 0}, target0[2] = {0, 0};
+  double h0[2] = {0, 0};
   double dp = 0, gravity = 0, depth = 0, tau[2] = {0, 0}, outlet_target = 0;
 };
 
@@ -865,8 +868,8 @@ __global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, const Contr
   if (ctl->stop) return;
   const double t = mid ? __dadd_rn(ctl->t, __dmul_rn(0.5, ctl->dt)) : ctl->t;  // CPU t_ + 0.5 dt
   if (threadIdx.x == 0) {
-    obc_state_fields(O.zone[0], O.zone[1], O.outlet_level, O.current, O.det_min, O.rho_min,
-                     O.rho_max, static_cast<float>(ctl->du[0]), static_cast<float>(ctl->du[1]), *st);
+    obc_state_fields(O.zone[0], O.zone[1], O.outlet_level, O.current, O.det_min, O.dev_min,
+                     O.dev_max, static_cast<float>(ctl->du[0]), static_cast<float>(ctl->du[1]), *st);
     if (O.has_inlet)
       inlet_frame_header(O.series, st->inlet);
     else
@@ -884,7 +887,7 @@ __global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, const Contr
 // candidate (in any order: pass 3 sorts them and decides them in slot order, as the CPU loop).
 template <class Phys>
 __global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState* st, CellGridView G,
-                                    double* x, const double* z, float* vx, float* vz, float* rho,
+                                    double* x, const double* z, float* vx, float* vz, float* rho_dev,
                                     std::uint8_t* type, std::uint8_t* act, std::uint32_t* keys,
                                     RefillCandidate* cand, Phys ph, Control* ctl) {
   if (ctl->stop) return;
@@ -947,7 +950,7 @@ __global__ void obc_classify_kernel(std::uint32_t n, ObcParams O, const ObcState
     } else if (d.action == kObcActivate) {
       vx[a] = zone_velocity(*st, d.zone, xa, za);
       vz[a] = 0.f;
-      rho[a] = hydrostatic_density(ph.eos, ph.rho0, ph.gravity, zone_surface(*st, d.zone, xa),
+      rho_dev[a] = hydrostatic_density_dev(ph.eos, ph.rho0, ph.gravity, zone_surface(*st, d.zone, xa),
                                    static_cast<float>(za));
       key = static_cast<std::uint32_t>(G.cell_index(xa, za));
     }
@@ -988,7 +991,7 @@ __global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x
 // (active below the imposed surface, else inactive; rejected: removed). Removal and
 // deactivation are sort keys (ncells + 1, ncells).
 __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState* st, CellGridView G,
-                                  double* x, double* z, float* vx, float* vz, float* rho,
+                                  double* x, double* z, float* vx, float* vz, float* rho_dev,
                                   std::uint32_t* id, std::uint8_t* type, float* gx, float* gz,
                                   std::uint32_t* keys, RefillCandidate* cand, int* blocked,
                                   Control* ctl) {
@@ -1068,7 +1071,7 @@ __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState
     z[s] = c.zn;
     vx[s] = zone_velocity(*st, c.zone, c.xn, c.zn);
     vz[s] = 0.f;
-    rho[s] = rho[c.slot];
+    rho_dev[s] = rho_dev[c.slot];
     gx[s] = 0.f;
     gz[s] = 0.f;
     keys[s] = below ? static_cast<std::uint32_t>(G.cell_index(c.xn, c.zn)) : ncells;
@@ -1140,7 +1143,7 @@ __global__ void __launch_bounds__(kStripBlock) absorb_kernel(ObcParams O, const 
   for (int k = 0; k < 2; ++k) {
     if (!O.absorb[k]) continue;
     const double h = strip_column_height(wsum[k], O.dp);
-    const double raw = (h - O.h0[k]) - (target[k] - O.target0[k]);
+    const double raw = (h - O.h0[k]) - target[k];  // eta = H - H(0), as the CPU
     ctl->eta_raw[k] = raw;
     ctl->eta_filtered[k] = low_pass(ctl->eta_filtered[k], raw, ctl->absorb_dt, O.tau[k]);
     ctl->du[k] = flather_correction(st->zone[k].normal, O.gravity, O.depth, ctl->eta_filtered[k], 0.0);
@@ -1156,7 +1159,7 @@ __global__ void __launch_bounds__(kStripBlock) absorb_kernel(ObcParams O, const 
 template <class Phys>
 __global__ void impose_kernel(const std::uint32_t* list, const unsigned int* count, ParticleView P,
                               CellGridView G, const ObcState* st, Phys ph, float* vx, float* vz,
-                              float* rho, float* p, float* c, float* vx0, float* vz0, float* rho0,
+                              float* rho_dev, float* p, float* c, float* vx0, float* vz0, float* dev0,
                               const Control* ctl) {
   if (ctl->stop) return;
   const unsigned int m = *count;
@@ -1167,13 +1170,13 @@ __global__ void impose_kernel(const std::uint32_t* list, const unsigned int* cou
     const BufferImposed r = buffer_impose(a, *st, P, G, ph);
     vx[a] = r.vx;
     vz[a] = r.vz;
-    rho[a] = r.rho;
-    p[a] = ph.eos.pressure(r.rho);
-    c[a] = ph.eos.sound_speed(r.rho);
+    rho_dev[a] = r.rho_dev;
+    p[a] = ph.eos.pressure_from_dev(r.rho_dev);
+    c[a] = ph.eos.sound_speed_from_dev(r.rho_dev);
     if (vx0) {
       vx0[a] = r.vx;
       vz0[a] = r.vz;
-      rho0[a] = r.rho;
+      dev0[a] = r.rho_dev;
     }
   }
 }
@@ -1185,8 +1188,8 @@ __global__ void impose_kernel(const std::uint32_t* list, const unsigned int* cou
 template <class Phys, int kPB>
 __global__ void __launch_bounds__(kGhostHelpers * kPB) impose_split_kernel(
     const std::uint32_t* list, const unsigned int* count, ParticleView P, CellGridView G,
-    const ObcState* st, Phys ph, float* vx, float* vz, float* rho, float* p, float* c, float* vx0,
-    float* vz0, float* rho0, const Control* ctl) {
+    const ObcState* st, Phys ph, float* vx, float* vz, float* rho_dev, float* p, float* c, float* vx0,
+    float* vz0, float* dev0, const Control* ctl) {
   if (ctl->stop) return;
   __shared__ GhostTerms<kPB> sh;
   const ObcState& S = *st;
@@ -1204,13 +1207,13 @@ __global__ void __launch_bounds__(kGhostHelpers * kPB) impose_split_kernel(
       const BufferImposed r = buffer_impose_from_sums(a, S, P, ph, s);
       vx[a] = r.vx;
       vz[a] = r.vz;
-      rho[a] = r.rho;
-      p[a] = ph.eos.pressure(r.rho);
-      c[a] = ph.eos.sound_speed(r.rho);
+      rho_dev[a] = r.rho_dev;
+      p[a] = ph.eos.pressure_from_dev(r.rho_dev);
+      c[a] = ph.eos.sound_speed_from_dev(r.rho_dev);
       if (vx0) {
         vx0[a] = r.vx;
         vz0[a] = r.vz;
-        rho0[a] = r.rho;
+        dev0[a] = r.rho_dev;
       }
     }
     __syncthreads();  // (the terms are reused by the next chunk)
@@ -1347,7 +1350,7 @@ class SolverCuda final : public Solver {
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
     lim_ = GuardLimits{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                       static_cast<float>(cfg.rho_min), static_cast<float>(cfg.rho_max)};
+                       static_cast<float>(cfg.rho_min - cfg.rho0), static_cast<float>(cfg.rho_max - cfg.rho0)};
 
     check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "stream");
     cur_.allocate(n_);
@@ -1461,8 +1464,8 @@ class SolverCuda final : public Solver {
     O.still_water_level = static_cast<float>(cfg.still_water_level);
     O.outlet_level = static_cast<float>(cfg.outlet_level);
     O.det_min = static_cast<float>(cfg.obc_det_min);
-    O.rho_min = static_cast<float>(cfg.rho_min);
-    O.rho_max = static_cast<float>(cfg.rho_max);
+    O.dev_min = static_cast<float>(cfg.rho_min - cfg.rho0);
+    O.dev_max = static_cast<float>(cfg.rho_max - cfg.rho0);
     O.refill_r = kObcRefillGap * cfg.dp;
     O.ncells = ncells_;
     O.absorb[0] = cfg.inlet_absorption;
@@ -1479,7 +1482,6 @@ class SolverCuda final : public Solver {
       O.strip[1] = AbsorbingStrip{cfg.outlet_strip_end, -1.0, cfg.absorption_strip};
       strip_heights_host(ps_, O.strip, cfg.dp, O.h0);
       // the flume starts at rest: H(0) is the still level (the CPU's setup_absorption says why)
-      O.target0[0] = O.target0[1] = 0.0;
     }
     obc_created_ = su.created;
     obc_next_id_ = su.next_id;
@@ -1529,7 +1531,7 @@ class SolverCuda final : public Solver {
   void pressure(std::vector<float>& p) override {
     const ParticleSet& ps = particles();
     p.resize(ps.size());
-    for (std::size_t a = 0; a < ps.size(); ++a) p[a] = ph_.eos.pressure(ps.rho[a]);
+    for (std::size_t a = 0; a < ps.size(); ++a) p[a] = ph_.eos.pressure_from_dev(ps.rho_dev[a]);
   }
 
   void evaluate_forces(InteractionFields& out) override {
@@ -1538,16 +1540,16 @@ class SolverCuda final : public Solver {
     check(cudaMemcpyAsync(ctl_.ptr, ctl_h_, sizeof(Control), cudaMemcpyHostToDevice, stream_), "ctl");
     const ParticleView P = cur_view();
     const CellGridView G = grid(start2_.ptr, order2_.ptr);
-    eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
+    eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho_dev.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     enqueue_cells(cur_.x.ptr, cur_.z.ptr, stream_);
     if (need_lists()) enqueue_lists(stat_.type.ptr, stream_);
     if (obc_) {  // as the CPU: buffer conditions imposed at t before the evaluation
       obc_state_kernel<<<1, 256, 0, stream_>>>(obc_p_, 0, st_t_.ptr, ctl_.ptr);
-      launch_impose(P, G, st_t_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, nullptr, nullptr,
+      launch_impose(P, G, st_t_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho_dev.ptr, nullptr, nullptr,
                     nullptr, stream_, ghost_);
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc)
-      launch_mdbc(P, G, cur_.rho.ptr, stream_, ghost_);
+      launch_mdbc(P, G, cur_.rho_dev.ptr, stream_, ghost_);
     launch_gather(P, G, stream_, gather_);
     check(cudaGetLastError(), "force kernels");
     check(cudaMemcpyAsync(ctl_h_, ctl_.ptr, sizeof(Control), cudaMemcpyDeviceToHost, stream_), "ctl");
@@ -1557,7 +1559,7 @@ class SolverCuda final : public Solver {
     ax_.download(out.ax, na);
     az_.download(out.az, na);
     drho_.download(out.drho, na);
-    cur_.rho.download(out.rho, na);
+    cur_.rho_dev.download(out.rho_dev, na);
     const Accum& acc = ctl_h_->acc;
     out.pairs = acc.pairs;
     out.mu_max = bits_float(acc.mu_bits);
@@ -1618,8 +1620,9 @@ class SolverCuda final : public Solver {
     c.z = cur_.z.ptr;
     c.vx = cur_.vx.ptr;
     c.vz = cur_.vz.ptr;
-    c.rho = cur_.rho.ptr;
+    c.rho_dev = cur_.rho_dev.ptr;
     c.mass = cfg_.mass_fluid;
+    c.rho0 = cfg_.rho0;
     c.grid = grid(start2_.ptr, order2_.ptr);
     const WendlandKernel2D k = WendlandKernel2D::make(cfg_.h);
     // scan heights per eta probe at most: the domain height + 2h over dz, with margin
@@ -1660,7 +1663,6 @@ class SolverCuda final : public Solver {
     s.last_dt = k.absorb_dt;
     for (int z = 0; z < 2; ++z) {
       s.absorb_h0[z] = obc_p_.h0[z];
-      s.absorb_target0[z] = obc_p_.target0[z];
     }
   }
 
@@ -1749,7 +1751,6 @@ class SolverCuda final : public Solver {
     if (absorbing_) {  // reference levels: kernel parameters, so the graph is captured again
       for (int z = 0; z < 2; ++z) {
         obc_p_.h0[z] = s.absorb_h0[z];
-        obc_p_.target0[z] = s.absorb_target0[z];
       }
       if (exec_) cudaGraphExecDestroy(exec_);
       if (graph_) cudaGraphDestroy(graph_);
@@ -1820,7 +1821,7 @@ class SolverCuda final : public Solver {
     check(cudaMemcpyAsync(ctl_.ptr, ctl_h_, sizeof(Control), cudaMemcpyHostToDevice, stream_), "ctl");
     const ParticleView P = cur_view();
     const CellGridView G = grid(start2_.ptr, order2_.ptr);
-    eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
+    eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho_dev.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     enqueue_cells(cur_.x.ptr, cur_.z.ptr, stream_);
     launch_gather(P, G, stream_, mode);  // warm
     cudaEvent_t e0, e1;
@@ -1855,11 +1856,11 @@ class SolverCuda final : public Solver {
 
   ParticleView saved_view() const {
     return ParticleView{tmp_.type.ptr, saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr,
-                        saved_.rho.ptr, p_.ptr, c_.ptr, tmp_.gx.ptr, tmp_.gz.ptr};
+                        saved_.rho_dev.ptr, p_.ptr, c_.ptr, tmp_.gx.ptr, tmp_.gz.ptr};
   }
   ParticleView cur_view() const {
     return ParticleView{stat_.type.ptr, cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr, cur_.vz.ptr,
-                        cur_.rho.ptr, p_.ptr, c_.ptr, stat_.gx.ptr, stat_.gz.ptr};
+                        cur_.rho_dev.ptr, p_.ptr, c_.ptr, stat_.gx.ptr, stat_.gz.ptr};
   }
   CellGridView grid(const std::uint32_t* start, const std::uint32_t* order) const {
     CellGridView g = grid_;
@@ -1874,7 +1875,7 @@ class SolverCuda final : public Solver {
     check(cudaMemcpy(cur_.z.ptr, all.z.data(), n_ * sizeof(double), cudaMemcpyHostToDevice), "up");
     check(cudaMemcpy(cur_.vx.ptr, all.vx.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
     check(cudaMemcpy(cur_.vz.ptr, all.vz.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
-    check(cudaMemcpy(cur_.rho.ptr, all.rho.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
+    check(cudaMemcpy(cur_.rho_dev.ptr, all.rho_dev.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
     check(cudaMemcpy(stat_.id.ptr, all.id.data(), n_ * sizeof(std::uint32_t), cudaMemcpyHostToDevice), "up");
     check(cudaMemcpy(stat_.type.ptr, all.type.data(), n_, cudaMemcpyHostToDevice), "up");
     check(cudaMemcpy(stat_.gx.ptr, all.gx.data(), n_ * sizeof(float), cudaMemcpyHostToDevice), "up");
@@ -1889,7 +1890,7 @@ class SolverCuda final : public Solver {
     cur_.z.download(ps_.z, na);
     cur_.vx.download(ps_.vx, na);
     cur_.vz.download(ps_.vz, na);
-    cur_.rho.download(ps_.rho, na);
+    cur_.rho_dev.download(ps_.rho_dev, na);
     stat_.id.download(ps_.id, na);
     stat_.type.download(ps_.type, na);
     stat_.gx.download(ps_.gx, na);
@@ -1909,7 +1910,7 @@ class SolverCuda final : public Solver {
     get(out.z.data(), cur_.z.ptr, sizeof(double));
     get(out.vx.data(), cur_.vx.ptr, sizeof(float));
     get(out.vz.data(), cur_.vz.ptr, sizeof(float));
-    get(out.rho.data(), cur_.rho.ptr, sizeof(float));
+    get(out.rho_dev.data(), cur_.rho_dev.ptr, sizeof(float));
     get(out.id.data(), stat_.id.ptr, sizeof(std::uint32_t));
     get(out.type.data(), stat_.type.ptr, 1);
     get(out.gx.data(), stat_.gx.ptr, sizeof(float));
@@ -1944,25 +1945,25 @@ class SolverCuda final : public Solver {
   // Buffer conditions (impose_kernel) over the buffer list, in the selected layout (1 thread or
   // kGhostHelpers threads per listed particle); vx0 != nullptr: also the state at t^n.
   void launch_impose(const ParticleView& P, const CellGridView& G, const ObcState* st, float* vx,
-                     float* vz, float* rho, float* vx0, float* vz0, float* rho0, cudaStream_t s,
+                     float* vz, float* rho_dev, float* vx0, float* vz0, float* dev0, cudaStream_t s,
                      int mode) {
     if (mode == kGhostHelpers)
       impose_split_kernel<Phys, kGhostPB><<<grid_of(list_threads_buf_, kGhostPB), kGhostHelpers * kGhostPB, 0, s>>>(
-          list_buf_.ptr, list_n_.ptr + 1, P, G, st, ph_, vx, vz, rho, p_.ptr, c_.ptr, vx0, vz0, rho0,
+          list_buf_.ptr, list_n_.ptr + 1, P, G, st, ph_, vx, vz, rho_dev, p_.ptr, c_.ptr, vx0, vz0, dev0,
           ctl_.ptr);
     else
       impose_kernel<<<grid_of(list_threads_buf_, 128), 128, 0, s>>>(
-          list_buf_.ptr, list_n_.ptr + 1, P, G, st, ph_, vx, vz, rho, p_.ptr, c_.ptr, vx0, vz0, rho0,
+          list_buf_.ptr, list_n_.ptr + 1, P, G, st, ph_, vx, vz, rho_dev, p_.ptr, c_.ptr, vx0, vz0, dev0,
           ctl_.ptr);
   }
 
   // mDBC boundary densities (mdbc_kernel) over the boundary list, in the selected layout.
-  void launch_mdbc(const ParticleView& P, const CellGridView& G, float* rho, cudaStream_t s, int mode) {
+  void launch_mdbc(const ParticleView& P, const CellGridView& G, float* rho_dev, cudaStream_t s, int mode) {
     if (mode == kGhostHelpers)
       mdbc_split_kernel<Phys, kGhostPB><<<grid_of(list_threads_bnd_, kGhostPB), kGhostHelpers * kGhostPB, 0, s>>>(
-          list_bnd_.ptr, list_n_.ptr, P, G, rho, p_.ptr, c_.ptr, ph_, ctl_.ptr);
+          list_bnd_.ptr, list_n_.ptr, P, G, rho_dev, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     else
-      mdbc_kernel<<<grid_of(list_threads_bnd_, 128), 128, 0, s>>>(list_bnd_.ptr, list_n_.ptr, P, G, rho,
+      mdbc_kernel<<<grid_of(list_threads_bnd_, 128), 128, 0, s>>>(list_bnd_.ptr, list_n_.ptr, P, G, rho_dev,
                                                                   p_.ptr, c_.ptr, ph_, ctl_.ptr);
   }
 
@@ -2002,12 +2003,12 @@ class SolverCuda final : public Solver {
     if (obc_) {
       obc_state_kernel<<<1, 256, 0, s>>>(obc_p_, 0, st_t_.ptr, ctl);
       obc_classify_kernel<<<g256, 256, 0, s>>>(n_, obc_p_, st_t_.ptr, grid_, cur_.x.ptr, cur_.z.ptr,
-                                               cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, stat_.type.ptr,
+                                               cur_.vx.ptr, cur_.vz.ptr, cur_.rho_dev.ptr, stat_.type.ptr,
                                                act_.ptr, keys_.ptr, cand_.ptr, ph_, ctl);
       obc_blocked_kernel<<<g256, 256, 0, s>>>(n_, obc_p_, cur_.x.ptr, cur_.z.ptr, stat_.type.ptr,
                                               act_.ptr, cand_.ptr, blocked_.ptr, ctl);
       obc_create_kernel<<<1, 1, 0, s>>>(n_, obc_p_, st_t_.ptr, grid_, cur_.x.ptr, cur_.z.ptr,
-                                        cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, stat_.id.ptr,
+                                        cur_.vx.ptr, cur_.vz.ptr, cur_.rho_dev.ptr, stat_.id.ptr,
                                         stat_.type.ptr, stat_.gx.ptr, stat_.gz.ptr, keys_.ptr,
                                         cand_.ptr, blocked_.ptr, ctl);
       mark("obc life cycle");
@@ -2017,8 +2018,8 @@ class SolverCuda final : public Solver {
     sort(order1_.ptr, s);
     permute_kernel<<<g256, 256, 0, s>>>(
         n_, ncells_, order1_.ptr, skeys_.ptr, start1_.ptr, cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr,
-        cur_.vz.ptr, cur_.rho.ptr, stat_.id.ptr, stat_.type.ptr, stat_.gx.ptr, stat_.gz.ptr,
-        saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho.ptr, tmp_.id.ptr,
+        cur_.vz.ptr, cur_.rho_dev.ptr, stat_.id.ptr, stat_.type.ptr, stat_.gx.ptr, stat_.gz.ptr,
+        saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho_dev.ptr, tmp_.id.ptr,
         tmp_.type.ptr, tmp_.gx.ptr, tmp_.gz.ptr, p_.ptr, c_.ptr, ph_, ctl);
     mark("sort + reorder");
     // compact lists of the boundary and buffer slots: valid for the whole step (the slots do
@@ -2038,12 +2039,12 @@ class SolverCuda final : public Solver {
                                                 st_t_.ptr, ctl);
         mark("absorption");
       }
-      launch_impose(P1, G1, st_t_.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho.ptr, nullptr, nullptr,
+      launch_impose(P1, G1, st_t_.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho_dev.ptr, nullptr, nullptr,
                     nullptr, s, ghost);
       mark("impose 1");
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
-      launch_mdbc(P1, G1, saved_.rho.ptr, s, ghost);
+      launch_mdbc(P1, G1, saved_.rho_dev.ptr, s, ghost);
       mark("mdbc 1");
     }
     launch_gather(P1, G1, s, gather_);
@@ -2051,8 +2052,8 @@ class SolverCuda final : public Solver {
     dt_kernel<<<1, 1, 0, s>>>(ctl, cfg_.cfl, cfg_.h, cfg_.c0, records_.ptr);
     if (obc_) obc_state_kernel<<<1, 256, 0, s>>>(obc_p_, 1, st_mid_.ptr, ctl);  // at t + dt/2
     mark("dt");
-    const SavedView S{saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho.ptr};
-    const CurView C{cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr};
+    const SavedView S{saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho_dev.ptr};
+    const CurView C{cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho_dev.ptr};
     predictor_kernel<<<g256, 256, 0, s>>>(n_, S, C, tmp_.id.ptr, tmp_.type.ptr, tmp_.gx.ptr,
                                           tmp_.gz.ptr, stat_.id.ptr, stat_.type.ptr, stat_.gx.ptr,
                                           stat_.gz.ptr, ax_.ptr, az_.ptr, drho_.ptr, p_.ptr,
@@ -2065,12 +2066,12 @@ class SolverCuda final : public Solver {
     const ParticleView P2 = cur_view();
     const CellGridView G2 = grid(start2_.ptr, order2_.ptr);
     if (obc_) {  // imposed at t + dt/2, also the state at t^n of the buffer (CPU: corrector = true)
-      launch_impose(P2, G2, st_mid_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho.ptr, saved_.vx.ptr,
-                    saved_.vz.ptr, saved_.rho.ptr, s, ghost);
+      launch_impose(P2, G2, st_mid_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho_dev.ptr, saved_.vx.ptr,
+                    saved_.vz.ptr, saved_.rho_dev.ptr, s, ghost);
       mark("impose 2");
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
-      launch_mdbc(P2, G2, cur_.rho.ptr, s, ghost);
+      launch_mdbc(P2, G2, cur_.rho_dev.ptr, s, ghost);
       mark("mdbc 2");
     }
     launch_gather(P2, G2, s, gather_);
@@ -2147,7 +2148,7 @@ class SolverCuda final : public Solver {
       cur_.z.copy_from(saved_.z);
       cur_.vx.copy_from(saved_.vx);
       cur_.vz.copy_from(saved_.vz);
-      cur_.rho.copy_from(saved_.rho);
+      cur_.rho_dev.copy_from(saved_.rho_dev);
       stat_.id.copy_from(tmp_.id);
       stat_.type.copy_from(tmp_.type);
       stat_.gx.copy_from(tmp_.gx);
@@ -2172,7 +2173,7 @@ class SolverCuda final : public Solver {
     download_state();
     const std::size_t a = r.bad;
     const Fault f = check_particle(lim_, ps_.type[a], ps_.x[a], ps_.z[a], ps_.vx[a], ps_.vz[a],
-                                   ps_.rho[a]);
+                                   ps_.rho_dev[a]);
     fill(in, a, f == Fault::none ? Fault::not_finite : f, r.dt);
   }
 
@@ -2189,7 +2190,7 @@ class SolverCuda final : public Solver {
   }
 
   void fill(Instability& in, std::size_t a, Fault f, double dt) const {
-    in = instability_of(ps_, a, f, t_, step_, dt);
+    in = instability_of(ps_, a, f, cfg_.rho0, t_, step_, dt);
   }
 
   RunConfig cfg_;
