@@ -34,9 +34,10 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
     std::map<std::uint32_t, std::size_t> gpu_index;
     for (std::size_t i = 0; i < ps.size(); ++i) gpu_index[ps.id[i]] = i;
     EXPECT_EQ(gpu.pairs, cpu.pairs);
-    double max_err = 0, scale = 0;
+    double max_err = 0, scale = 0, max_drho = 0;
     for (std::size_t i = 0; i < order.size(); ++i) {
       const std::size_t j = gpu_index.at(order.id[i]);
+      max_drho = std::max(max_drho, double(std::fabs(gpu.rho_dev[j] - cpu.rho_dev[i])));
       max_err = std::max({max_err, double(std::fabs(gpu.ax[j] - cpu.ax[i])),
                           double(std::fabs(gpu.az[j] - cpu.az[i]))});
       scale = std::max(scale, double(std::hypot(cpu.ax[i], cpu.az[i])));
@@ -46,10 +47,12 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
     // Pressure turns the float32 rounding of the boundary density (|drho| <= 1e-3 above; the
     // GPU sums neighbours in another order) into accelerations by c0^2 / rho: measured on an
     // H200 (2026-12-12) 4.7e-4 of max |a| with mDBC and 2e-5 with DBC, hence 1e-3 (the first
-    // estimate, 1e-4, predated any GPU run).
+    // estimate, 1e-4, predated any GPU run). Those figures are from before the density became
+    // rho - rho0 (b2d7c66), which rounds the boundary density 1e2-1e3 times finer; the bounds
+    // are kept until a GPU run measures the new differences.
     EXPECT_LT(max_err, 1e-3 * scale);
-    std::printf("[cuda] bc %d: pairs %llu, max |a| error %.3g of %.3g\n", int(bc),
-                static_cast<unsigned long long>(cpu.pairs), max_err, scale);
+    std::printf("[cuda] bc %d: pairs %llu, max |a| error %.3g of %.3g, max |rho| difference %.3g kg/m^3\n",
+                int(bc), static_cast<unsigned long long>(cpu.pairs), max_err, scale, max_drho);
   }
 }
 

@@ -44,6 +44,7 @@ def test_a_generated_case_is_rewritten_in_place(tmp_path):
     after = read_snapshot(case / "particles.bin")
     fluid = before["type"] == 0
     assert np.array_equal(before["type"], after["type"]) and before.n == after.n
+    assert after["rho"].dtype == np.float64  # still gencase's particle-file layout (formats.md)
     moved = np.hypot(after["x"] - before["x"], after["z"] - before["z"])
     assert moved[~fluid].max() == 0.0 and moved[fluid].max() > 0.05 * 0.1
     assert np.abs(after["x"][fluid] - before["x"][fluid]).max() <= 0.1 * 0.1 + 1e-12
