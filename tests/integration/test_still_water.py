@@ -68,3 +68,21 @@ def test_free_surface_within_dp_of_rest(still_case: Path) -> None:
     eta = surface_profile(last, xs, params)
     assert np.all(np.isfinite(eta))
     assert np.abs(eta).max() < DP, f"surface deviates by {np.abs(eta).max():.4f} m"
+
+
+def test_still_tank_noise_script_end_to_end(tmp_path: Path) -> None:
+    """scripts/still-tank-noise (the 3 m x 1.5 m tank of docs/validation.md) at dp 0.1 for 1 s:
+    it writes noise.csv with a row per 0.5 s, and the interior stays still to 3 % of sqrt(g d)
+    (0.11 m/s; measured 7.6 mm/s at 1 s, the lattice's start-up burst)."""
+    import os
+    import subprocess
+
+    from integration_lib import ROOT, engine_path
+    env = dict(os.environ, WCF_ENGINE=str(engine_path()))
+    r = subprocess.run([str(ROOT / "scripts" / "still-tank-noise"), "--dp", "0.1", "--t-end", "1", "--threads", "1",
+                        "--out", str(tmp_path)], capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = (tmp_path / "noise.csv").read_text().strip().splitlines()
+    assert rows[0] == "run,time_s,rms_speed_mps,rms_w_mps" and len(rows) == 4  # t = 0, 0.5, 1
+    speeds = [float(x.split(",")[2]) for x in rows[1:]]
+    assert speeds[0] == 0.0 and all(0.0 < s < 0.03 * math.sqrt(G * 1.5) for s in speeds[1:])
