@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
@@ -14,6 +16,17 @@ from postproc.runconf import KernelParams
 from postproc.snapshot import write_snapshot
 
 G = 9.81
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def load_script(name: str) -> ModuleType:
+    """scripts/NAME.py imported as module wcf_NAME (the scripts are not a package)."""
+    spec = importlib.util.spec_from_file_location(f"wcf_{name}", ROOT / "scripts" / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[f"wcf_{name}"] = module
+    spec.loader.exec_module(module)
+    return module
 
 
 @dataclass(frozen=True)

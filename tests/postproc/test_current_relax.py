@@ -1,19 +1,14 @@
 """scripts/current_relax.py: the viscous column against closed forms (flux, steady states, early surface)."""
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-spec = importlib.util.spec_from_file_location("wcf_current_relax", ROOT / "scripts" / "current_relax.py")
-R = importlib.util.module_from_spec(spec)
-sys.modules["wcf_current_relax"] = R
-spec.loader.exec_module(R)
+from postproc_testlib import load_script
+
+R = load_script("current_relax")
 
 D, US, N = 1.5, 0.15, 60  # 60 cells keep the explicit steps few
 Z = (np.arange(N) + 0.5) * D / N

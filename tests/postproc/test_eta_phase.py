@@ -1,7 +1,6 @@
 """scripts/eta_phase.py: the shift and amplitude fit recovers a known lead, ratio and offset."""
 from __future__ import annotations
 
-import importlib.util
 import sys
 from pathlib import Path
 
@@ -9,10 +8,9 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-spec = importlib.util.spec_from_file_location("wcf_eta_phase", ROOT / "scripts" / "eta_phase.py")
-E = importlib.util.module_from_spec(spec)
-sys.modules["wcf_eta_phase"] = E
-spec.loader.exec_module(E)
+from postproc_testlib import load_script  # noqa: E402
+
+E = load_script("eta_phase")
 
 
 def theory(t):

@@ -1,7 +1,6 @@
 """scripts/jitter_particles.py: only fluid particles move, within the bound, and carry the current of their new height."""
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -10,10 +9,9 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-spec = importlib.util.spec_from_file_location("wcf_jitter_particles", ROOT / "scripts" / "jitter_particles.py")
-J = importlib.util.module_from_spec(spec)
-sys.modules["wcf_jitter_particles"] = J
-spec.loader.exec_module(J)
+from postproc_testlib import load_script  # noqa: E402
+
+J = load_script("jitter_particles")
 
 sys.path.insert(0, str(ROOT / "postproc"))
 from postproc.snapshot import read_snapshot  # noqa: E402

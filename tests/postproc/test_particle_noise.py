@@ -1,7 +1,6 @@
 """scripts/particle_noise.py: rms speed and rms w of a still tank's interior fluid particles only."""
 from __future__ import annotations
 
-import importlib.util
 import json
 import subprocess
 import sys
@@ -10,10 +9,9 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
-spec = importlib.util.spec_from_file_location("wcf_particle_noise", ROOT / "scripts" / "particle_noise.py")
-N = importlib.util.module_from_spec(spec)
-sys.modules["wcf_particle_noise"] = N
-spec.loader.exec_module(N)
+from postproc_testlib import load_script  # noqa: E402
+
+N = load_script("particle_noise")
 
 sys.path.insert(0, str(ROOT / "postproc"))
 from postproc.snapshot import read_snapshot, write_snapshot  # noqa: E402

@@ -73,8 +73,7 @@ ParticleSet load_particles(const RunConfig& cfg, const std::string& path) {
   if (ps.size() == 0) throw InputError(path + ": no particles");
   if (ps.size() >= 0xffffffffull)
     throw InputError(path + ": " + std::to_string(ps.size()) + " particles: too many for 32-bit indices");
-  GuardLimits lim{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                  static_cast<float>(cfg.rho_min - cfg.rho0), static_cast<float>(cfg.rho_max - cfg.rho0)};
+  const GuardLimits lim = guard_limits(cfg);
   std::unordered_set<std::uint32_t> ids;
   ids.reserve(ps.size());
   Failures bad(path);

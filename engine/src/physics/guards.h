@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "core/run_config.h"
 #include "core/types.h"
 
 namespace wcf {
@@ -29,6 +30,12 @@ struct GuardLimits {
   double xmin, xmax, zmin, zmax;
   float dev_min, dev_max;  // [rho_min, rho_max] - rho0: the density is carried as rho - rho0
 };
+
+// The limits of run.conf (domain box, rho_min/rho_max as deviations from rho0), host side.
+inline GuardLimits guard_limits(const RunConfig& c) {
+  return GuardLimits{c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax,
+                     static_cast<float>(c.rho_min - c.rho0), static_cast<float>(c.rho_max - c.rho0)};
+}
 
 // Finite test that works on host and device (x - x is NaN for NaN and +-Inf).
 WCF_HD inline bool finite_value(double v) { return v - v == 0.0; }

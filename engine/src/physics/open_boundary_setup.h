@@ -23,6 +23,7 @@
 #include "io/inlet_series.h"
 #include "physics/absorbing_boundary.h"
 #include "physics/inlet_profile.h"
+#include "physics/guards.h"
 #include "physics/open_boundary.h"
 
 namespace wcf {
@@ -92,10 +93,11 @@ inline ObcState obc_state_host(const RunConfig& cfg, const BufferZone zones[2],
     s.inlet = in.inlet.frame_at(t);
   else
     still_water_frame(static_cast<float>(cfg.still_water_level), s.inlet);
+  const GuardLimits lim = guard_limits(cfg);
   obc_state_fields(zones[0], zones[1], static_cast<float>(cfg.outlet_level),
                    in.has_current ? in.current.table() : ProfileTable{},
-                   static_cast<float>(cfg.obc_det_min), static_cast<float>(cfg.rho_min - cfg.rho0),
-                   static_cast<float>(cfg.rho_max - cfg.rho0), static_cast<float>(du[0]),
+                   static_cast<float>(cfg.obc_det_min), lim.dev_min, lim.dev_max,
+                   static_cast<float>(du[0]),
                    static_cast<float>(du[1]), s);
   return s;
 }

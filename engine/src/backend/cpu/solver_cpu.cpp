@@ -58,12 +58,7 @@ class SolverCpu final : public Solver {
                      2.0 * cfg.h * (1.0 + 1e-6));
     probe_cells_.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
                            2.0 * cfg.h * (1.0 + 1e-6));
-    lim_.xmin = cfg.domain_xmin;
-    lim_.xmax = cfg.domain_xmax;
-    lim_.zmin = cfg.domain_zmin;
-    lim_.zmax = cfg.domain_zmax;
-    lim_.dev_min = static_cast<float>(cfg.rho_min - cfg.rho0);
-    lim_.dev_max = static_cast<float>(cfg.rho_max - cfg.rho0);
+    lim_ = guard_limits(cfg);
     obc_ = kHaveOpenBoundaries && cfg.open_boundaries;
     if (obc_on()) setup_open_boundaries();
     if (obc_on()) setup_absorption();

@@ -1349,8 +1349,7 @@ class SolverCuda final : public Solver {
     gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
-    lim_ = GuardLimits{cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                       static_cast<float>(cfg.rho_min - cfg.rho0), static_cast<float>(cfg.rho_max - cfg.rho0)};
+    lim_ = guard_limits(cfg);
 
     check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "stream");
     cur_.allocate(n_);
@@ -1464,8 +1463,9 @@ class SolverCuda final : public Solver {
     O.still_water_level = static_cast<float>(cfg.still_water_level);
     O.outlet_level = static_cast<float>(cfg.outlet_level);
     O.det_min = static_cast<float>(cfg.obc_det_min);
-    O.dev_min = static_cast<float>(cfg.rho_min - cfg.rho0);
-    O.dev_max = static_cast<float>(cfg.rho_max - cfg.rho0);
+    const GuardLimits lim = guard_limits(cfg);
+    O.dev_min = lim.dev_min;
+    O.dev_max = lim.dev_max;
     O.refill_r = kObcRefillGap * cfg.dp;
     O.ncells = ncells_;
     O.absorb[0] = cfg.inlet_absorption;
