@@ -41,16 +41,15 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
       max_err = std::max({max_err, double(std::fabs(gpu.ax[j] - cpu.ax[i])),
                           double(std::fabs(gpu.az[j] - cpu.az[i]))});
       scale = std::max(scale, double(std::hypot(cpu.ax[i], cpu.az[i])));
-      EXPECT_NEAR(gpu.rho_dev[j], cpu.rho_dev[i], 1e-3);
+      EXPECT_NEAR(gpu.rho_dev[j], cpu.rho_dev[i], 1e-4);
       EXPECT_NEAR(gpu.drho[j], cpu.drho[i], 1e-3 * (1.0 + std::fabs(cpu.drho[i])));
     }
-    // Pressure turns the float32 rounding of the boundary density (|drho| <= 1e-3 above; the
-    // GPU sums neighbours in another order) into accelerations by c0^2 / rho: measured on an
-    // H200 (2026-12-12) 4.7e-4 of max |a| with mDBC and 2e-5 with DBC, hence 1e-3 (the first
-    // estimate, 1e-4, predated any GPU run). Those figures are from before the density became
-    // rho - rho0 (b2d7c66), which rounds the boundary density 1e2-1e3 times finer; the bounds
-    // are kept until a GPU run measures the new differences.
-    EXPECT_LT(max_err, 1e-3 * scale);
+    // Pressure turns the float32 rounding of the boundary density (the GPU sums neighbours in
+    // another order) into accelerations by c0^2 / rho. With float32 rho (H200, 2026-12-12):
+    // 4.7e-4 of max |a| with mDBC, 2e-5 with DBC. With rho - rho0 (b2d7c66; H100, 2026-12-14,
+    // docs/data/gpu-h100/gpu-check-2026-12-14-rhodev): 2.2e-5 and 2.6e-5 of max |a|, boundary
+    // density within 4.8e-6 kg/m^3. Bounds: 2e-4 of max |a| and 1e-4 kg/m^3, ~10x and ~20x those.
+    EXPECT_LT(max_err, 2e-4 * scale);
     std::printf("[cuda] bc %d: pairs %llu, max |a| error %.3g of %.3g, max |rho| difference %.3g kg/m^3\n",
                 int(bc), static_cast<unsigned long long>(cpu.pairs), max_err, scale, max_drho);
   }

@@ -74,8 +74,11 @@ ParticleSet stirred_tank(const RunConfig& c, const test::TankGeometry& g, unsign
 // Same case, same number of steps on both backends: every field agrees within float rounding
 // carried through the steps. Tolerances (50 steps, 3350 particles, dp = 0.02 m, |v| <= 0.14 m/s,
 // hydrostatic density range 10 kg/m^3): positions 1e-6 m (5e-5 dp), velocities 1e-4 m/s,
-// fluid densities 0.01 kg/m^3, boundary densities 0.2 kg/m^3 (mDBC near the free surface
+// fluid densities 2e-4 kg/m^3, boundary densities 5e-4 kg/m^3 (mDBC near the free surface
 // divides float sums by a determinant down to 1e-3), each dt 1e-5 relative, pairs 1e-5 relative.
+// The density bounds were 0.01 and 0.2 with float32 rho; with rho - rho0 an H100 measured at most
+// 6.7e-6 fluid and 1.1e-5 boundary over the five combinations (2026-12-14, gtest-cuda.log in
+// docs/data/gpu-h100/gpu-check-2026-12-14-rhodev), the bounds ~30x and ~45x those.
 TEST(CudaLoop, ParityWithCpu) {
   SKIP_WITHOUT_DEVICE();
   struct Combo {
@@ -117,8 +120,8 @@ TEST(CudaLoop, ParityWithCpu) {
     EXPECT_EQ(d.missing, 0u);
     EXPECT_LT(d.pos, 1e-6);
     EXPECT_LT(d.vel, 1e-4);
-    EXPECT_LT(d.rho_fluid, 1e-2);
-    EXPECT_LT(d.rho_boundary, 0.2);
+    EXPECT_LT(d.rho_fluid, 2e-4);
+    EXPECT_LT(d.rho_boundary, 5e-4);
     EXPECT_LT(dt_rel, 1e-5);
     EXPECT_LT(pairs_rel, 1e-5);
     // pressure from the same EOS of the same densities

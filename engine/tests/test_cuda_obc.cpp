@@ -205,8 +205,9 @@ double surface_eta(const ParticleSet& ps, const RunConfig& c, double x) {
 // backends, one step per call. Tolerances: counts by type, created and removed within 1
 // particle (a crossing decided a step apart because positions differ by float rounding; none
 // was seen), fields of the common particles: positions 2e-5 m (8e-4 dp), velocities 2e-3 m/s,
-// fluid densities 0.05 kg/m^3; Flather corrections 1e-4 m/s. The GPU contracts FMAs and sums
-// neighbours in another grouping (see CudaLoop.ParityWithCpu: 1e-6 m after 50 steps of a tank).
+// fluid densities 5e-4 kg/m^3 (0.05 with float32 rho; with rho - rho0 an H100 measured 1.6e-5,
+// 2026-12-14); Flather corrections 1e-4 m/s. The GPU contracts FMAs and sums neighbours in
+// another grouping (see CudaLoop.ParityWithCpu: 1e-6 m after 50 steps of a tank).
 TEST(CudaObc, WaveCurrentFlumeMatchesCpu) {
   SKIP_WITHOUT_DEVICE();
   Flume f = make_wave_current_flume();
@@ -263,7 +264,7 @@ TEST(CudaObc, WaveCurrentFlumeMatchesCpu) {
   EXPECT_LE(d.type_changed, 2u);
   EXPECT_LT(d.pos, 2e-5);
   EXPECT_LT(d.vel, 2e-3);
-  EXPECT_LT(d.rho, 0.05);
+  EXPECT_LT(d.rho, 5e-4);
 }
 
 // The same flume with inlet.dat format 2 and the outlet's strip ahead of the outlet (ending at
@@ -471,8 +472,9 @@ std::vector<ProbeRow> run_with_probes(Solver& s, const RunConfig& c,
 // garbage densities (1300 kg/m^3) on every boundary and buffer particle and garbage velocities
 // (7 m/s) on the buffers, is restored into both backends, and one force evaluation (buffer
 // conditions imposed, then mDBC) must overwrite all of them as the CPU does: densities by id
-// within 0.01 kg/m^3 (float sums in another order, as Cuda.ForceEvaluationMatchesCpu's 1e-3 for
-// mDBC; the garbage is 300 kg/m^3 off), buffer velocities within 1e-5 m/s.
+// within 2e-4 kg/m^3 (float sums in another order, as Cuda.ForceEvaluationMatchesCpu's 1e-4 for
+// mDBC; an H100 measured 6.7e-6 with rho - rho0, 2026-12-14; the garbage is 300 kg/m^3 off),
+// buffer velocities within 1e-5 m/s.
 TEST(CudaObc, CompactListsReachEveryBoundaryAndBufferParticle) {
   SKIP_WITHOUT_DEVICE();
   Flume f = make_wave_current_flume();
@@ -525,7 +527,7 @@ TEST(CudaObc, CompactListsReachEveryBoundaryAndBufferParticle) {
               "buffer v %.3g m/s; %zu not reached\n", n_bnd, n_buf, d_rho, d_v, left);
   EXPECT_EQ(checked, n_bnd + n_buf);
   EXPECT_EQ(left, 0u);
-  EXPECT_LT(d_rho, 0.01);
+  EXPECT_LT(d_rho, 2e-4);
   EXPECT_LT(d_v, 1e-5);
 }
 
