@@ -234,6 +234,54 @@ TEST(Restart, FlumeWithOpenBoundariesIsBitIdentical) {
   EXPECT_EQ(log.find("step 420 "), std::string::npos) << "rows after the checkpoint were kept";
 }
 
+// The backend-independent checks of a state to restore (core/solver.h check_restorable, called by
+// both backends' restore()): each defect is refused with a message that names it.
+TEST(Restart, CheckRestorableNamesEachDefect) {
+  SolverState good;
+  good.active = random_set(40, 3, false);
+  good.inactive = random_set(8, 5, true);
+  good.t = 1.5;
+  std::uint64_t max_id = 0;
+  for (std::size_t i = 0; i < good.active.size(); ++i) max_id = std::max<std::uint64_t>(max_id, good.active.id[i]);
+  for (std::size_t i = 0; i < good.inactive.size(); ++i) max_id = std::max<std::uint64_t>(max_id, good.inactive.id[i]);
+  good.next_id = max_id + 1;
+  EXPECT_EQ(check_restorable(good, true), max_id);
+  auto refused = [](const SolverState& s, bool obc) -> std::string {
+    try {
+      check_restorable(s, obc);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto expect_refused = [&](const SolverState& s, bool obc, const std::string& phrase) {
+    const std::string msg = refused(s, obc);
+    EXPECT_NE(msg.find("restart state: "), std::string::npos) << "'" << msg << "'";
+    EXPECT_NE(msg.find(phrase), std::string::npos) << "'" << msg << "' lacks '" << phrase << "'";
+  };
+  SolverState s = good;
+  s.t = std::nan("");
+  expect_refused(s, true, "is not finite and >= 0");
+  s = good;
+  s.t = -1;
+  expect_refused(s, true, "is not finite and >= 0");
+  s = good;
+  s.active = ParticleSet{};
+  expect_refused(s, true, "no particles");
+  expect_refused(good, false, "8 inactive buffer particles, but this case has open_boundaries = off");
+  s = good;
+  s.active.type[7] = 9;
+  expect_refused(s, true, "particle 7 has type 9");
+  s = good;
+  s.inactive.type[2] = kFluid;
+  expect_refused(s, true, "inactive particle 2 has type 0 (expected 2 or 3)");
+  s = good;
+  s.next_id = max_id;
+  expect_refused(s, true, "next id " + std::to_string(max_id) + " is not above the largest id");
+  s.inactive = ParticleSet{};  // without open boundaries next_id is not used
+  EXPECT_EQ(refused(s, false), "");
+}
+
 TEST(Restart, RefusesMissingCorruptOrForeignCheckpoint) {
   const fs::path dir = fresh_dir("wcf_restart_refuse");
   make_flume_case(dir, 0.02, 0.01);

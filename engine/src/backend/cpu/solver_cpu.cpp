@@ -221,28 +221,7 @@ class SolverCpu final : public Solver {
   }
 
   void restore(const SolverState& s) override {
-    auto fail = [](const std::string& what) { throw InputError("restart state: " + what); };
-    if (!(std::isfinite(s.t) && s.t >= 0)) fail("time " + std::to_string(s.t) + " is not finite and >= 0");
-    if (s.active.size() == 0) fail("no particles");
-    if (s.active.size() >= 0xffffffffull) fail("too many particles for 32-bit indices");
-    if (!obc_on() && s.inactive.size() != 0)
-      fail(std::to_string(s.inactive.size()) +
-           " inactive buffer particles, but this case has open_boundaries = off");
-    std::uint64_t max_id = 0;
-    for (std::size_t i = 0; i < s.active.size(); ++i) {
-      if (s.active.type[i] >= kNumTypes)
-        fail("particle " + std::to_string(i) + " has type " + std::to_string(s.active.type[i]));
-      max_id = std::max<std::uint64_t>(max_id, s.active.id[i]);
-    }
-    for (std::size_t i = 0; i < s.inactive.size(); ++i) {
-      if (!is_buffer(s.inactive.type[i]))
-        fail("inactive particle " + std::to_string(i) + " has type " +
-             std::to_string(s.inactive.type[i]) + " (expected 2 or 3)");
-      max_id = std::max<std::uint64_t>(max_id, s.inactive.id[i]);
-    }
-    if (obc_on() && s.next_id <= max_id)
-      fail("next id " + std::to_string(s.next_id) + " is not above the largest id " +
-           std::to_string(max_id));
+    check_restorable(s, obc_on());
     ps_ = s.active;
     ps_.reserve(ps_.size() + ps_.size() / 8 + 1024);
     inactive_ = s.inactive;

@@ -208,6 +208,21 @@ __device__ inline unsigned int nonneg_bits(float v) {
   return __float_as_uint(v);
 }
 
+// The force kernels' step statistics (max |f|^2, max mu, max c, pair count) into ctl->acc: one
+// warp reduction and one atomic per warp. Every lane of the warp must call it (full mask).
+__device__ inline void accumulate_step_stats(Control* ctl, float acc2, float mu, float cm, unsigned int pairs) {
+  const unsigned int b_acc = __reduce_max_sync(0xffffffffu, nonneg_bits(acc2));
+  const unsigned int b_mu = __reduce_max_sync(0xffffffffu, nonneg_bits(mu));
+  const unsigned int b_c = __reduce_max_sync(0xffffffffu, nonneg_bits(cm));
+  const unsigned int sp = __reduce_add_sync(0xffffffffu, pairs);
+  if ((threadIdx.x & 31) == 0) {
+    atomicMax(&ctl->acc.acc2_bits, b_acc);
+    atomicMax(&ctl->acc.mu_bits, b_mu);
+    atomicMax(&ctl->acc.c_bits, b_c);
+    atomicAdd(&ctl->acc.pairs, static_cast<unsigned long long>(sp));
+  }
+}
+
 // ---------------------------------------------------------------- kernels
 // Sort key of slot a: its cell when active, ncells for the inactive reservoir, ncells + 1 for
 // a dead slot (the order after the sort: active by cell, reservoir, dead).
@@ -531,16 +546,7 @@ __global__ void __launch_bounds__(128) interaction_kernel(std::uint32_t n, Parti
       cm = P.c[a];
     }
   }
-  const unsigned int b_acc = __reduce_max_sync(0xffffffffu, nonneg_bits(acc2));
-  const unsigned int b_mu = __reduce_max_sync(0xffffffffu, nonneg_bits(mu));
-  const unsigned int b_c = __reduce_max_sync(0xffffffffu, nonneg_bits(cm));
-  const unsigned int sp = __reduce_add_sync(0xffffffffu, pairs);
-  if ((threadIdx.x & 31) == 0) {
-    atomicMax(&ctl->acc.acc2_bits, b_acc);
-    atomicMax(&ctl->acc.mu_bits, b_mu);
-    atomicMax(&ctl->acc.c_bits, b_c);
-    atomicAdd(&ctl->acc.pairs, static_cast<unsigned long long>(sp));
-  }
+  accumulate_step_stats(ctl, acc2, mu, cm, pairs);
 }
 
 // Row-split gather: a block of 3 kPB threads handles kPB particles; thread group r = 0, 1, 2
@@ -628,16 +634,7 @@ __global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t
       cm = P.c[a];
     }
   }
-  const unsigned int b_acc = __reduce_max_sync(0xffffffffu, nonneg_bits(acc2));
-  const unsigned int b_mu = __reduce_max_sync(0xffffffffu, nonneg_bits(mu));
-  const unsigned int b_c = __reduce_max_sync(0xffffffffu, nonneg_bits(cm));
-  const unsigned int sp = __reduce_add_sync(0xffffffffu, pairs);
-  if ((threadIdx.x & 31) == 0) {
-    atomicMax(&ctl->acc.acc2_bits, b_acc);
-    atomicMax(&ctl->acc.mu_bits, b_mu);
-    atomicMax(&ctl->acc.c_bits, b_c);
-    atomicAdd(&ctl->acc.pairs, static_cast<unsigned long long>(sp));
-  }
+  accumulate_step_stats(ctl, acc2, mu, cm, pairs);
 }
 
 constexpr int kSplitPB = 64;  // particles per block of the row-split gather (192 threads)
@@ -1669,33 +1666,14 @@ class SolverCuda final : public Solver {
   void restore(const SolverState& s) override {
     auto fail = [](const std::string& what) { throw InputError("restart state: " + what); };
     require_current("restore()");
-    if (!(std::isfinite(s.t) && s.t >= 0)) fail("time " + std::to_string(s.t) + " is not finite and >= 0");
-    if (s.active.size() == 0) fail("no particles");
+    check_restorable(s, obc_);
     const std::size_t live = s.active.size() + s.inactive.size();
-    if (!obc_ && s.inactive.size() != 0)
-      fail(std::to_string(s.inactive.size()) +
-           " inactive buffer particles, but this case has open_boundaries = off");
     if (!obc_ && s.active.size() != n_)
       fail(std::to_string(s.active.size()) + " particles, but the case has " + std::to_string(n_) +
            " (open_boundaries = off: the CUDA backend holds exactly the case's particles)");
     if (live > n_)
       fail(std::to_string(live) + " particles (active + inactive reservoir), more than the " +
            std::to_string(n_) + " slots of the CUDA backend for this case");
-    std::uint64_t max_id = 0;
-    for (std::size_t i = 0; i < s.active.size(); ++i) {
-      if (s.active.type[i] >= kNumTypes)
-        fail("particle " + std::to_string(i) + " has type " + std::to_string(s.active.type[i]));
-      max_id = std::max<std::uint64_t>(max_id, s.active.id[i]);
-    }
-    for (std::size_t i = 0; i < s.inactive.size(); ++i) {
-      if (s.inactive.type[i] != kInlet && s.inactive.type[i] != kOutlet)
-        fail("inactive particle " + std::to_string(i) + " has type " +
-             std::to_string(s.inactive.type[i]) + " (expected 2 or 3)");
-      max_id = std::max<std::uint64_t>(max_id, s.inactive.id[i]);
-    }
-    if (obc_ && s.next_id <= max_id)
-      fail("next id " + std::to_string(s.next_id) + " is not above the largest id " +
-           std::to_string(max_id));
     if (obc_ && s.next_id > 0x100000000ull) fail("next id " + std::to_string(s.next_id) + " exceeds 32 bits");
     // The mass counters are whole numbers of fluid particles on the device (exact counts).
     std::uint64_t cnt[2][2] = {{0, 0}, {0, 0}};
