@@ -83,20 +83,8 @@ inline FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_ou
   c = test::tank_config(g);
   c.case_name = case_name;
   const double dp = g.dp, d = g.depth, U = 0.1;
-  const int nb = 8, nl = 5;
-  const double w = nb * dp;
-  c.domain_xmin = -w - 0.2;
-  c.domain_xmax = g.length + w + 0.2;
-  c.domain_zmin = -0.2;
-  c.domain_zmax = d + 0.4;
-  c.open_boundaries = true;
-  c.inlet_x = 0.0;
-  c.outlet_x = g.length;
-  c.buffer_layers = nb;
-  c.inlet_file = "inlet.dat";
-  c.current_file = "current.dat";
-  c.outlet_level = d;
-  c.obc_det_min = 1e-3;
+  const int nb = 8;
+  test::open_flume(c, g, nb);
   c.damping = true;
   c.damping_x0 = 0.7;
   c.damping_x1 = 1.0;
@@ -113,20 +101,8 @@ inline FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_ou
   c.dt_out = dt_out;
   c.threads = 1;
   c.output_fields = {"x", "z", "vx", "vz", "rho", "p"};
-  const int nx = static_cast<int>(std::lround(g.length / dp));
-  const int nz = static_cast<int>(std::lround(d / dp));
   std::uint32_t id = 0;
-  for (int j = 0; j < nz; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
-    }
-  for (int k = 0; k < nl; ++k)
-    for (int i = -nb; i < nx + nb; ++i) {
-      const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z), 0.f,
-                     float(-2.0 * z));
-    }
+  test::open_flume_lattice(f.ps, id, c, g, U, 5);
   spit(dir / "run.conf", format_run_config(c));
   write_snapshot((dir / "particles.bin").string(), f.ps, nullptr,
                  {"x", "z", "vx", "vz", "rho", "gx", "gz"}, test::kRho0, 0.0, 0);
@@ -135,7 +111,7 @@ inline FlumeCase make_flume_case(const fs::path& dir, double t_end, double dt_ou
   const int rows = 101;
   std::ostringstream in;
   in << "# format = wcf-inlet 1\n# still_water_level = " << d << "\n# n_sections = 1\n"
-     << "# x_sections = " << -0.5 * w << "\n# n_heights = 1\n# heights = " << 0.5 * d
+     << "# x_sections = " << -0.5 * nb * dp << "\n# n_heights = 1\n# heights = " << 0.5 * d
      << "\n# n_rows = " << rows << "\n# t_end = " << T << "\n# columns = t zs_0 u_0_0\n"
      << "# units = s m m/s\n";
   char buf[128];

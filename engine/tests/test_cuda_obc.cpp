@@ -54,22 +54,10 @@ Flume make_wave_current_flume() {
   RunConfig& c = f.cfg;
   c = test::tank_config(g);
   const double dp = g.dp, d = g.depth, U = 0.1, a = 0.01, T = 1.0;
-  const int nb = 8, nl = 5;
-  const double w = nb * dp;
-  c.domain_xmin = -w - 0.2;
-  c.domain_xmax = g.length + w + 0.2;
-  c.domain_zmin = -0.2;
-  c.domain_zmax = d + 0.4;
+  const int nb = 8;
+  test::open_flume(c, g, nb);
   c.t_end = 100;
   c.dt_out = 100;
-  c.open_boundaries = true;
-  c.inlet_x = 0.0;
-  c.outlet_x = g.length;
-  c.buffer_layers = nb;
-  c.inlet_file = "inlet.dat";
-  c.current_file = "current.dat";
-  c.outlet_level = d;
-  c.obc_det_min = 1e-3;
   c.inlet_absorption = true;
   c.outlet_absorption = true;
   c.absorption_strip = 0.3;  // Ws / 2 = 6 dp
@@ -82,20 +70,8 @@ Flume make_wave_current_flume() {
   c.damping_beta = 20.0;
   c.damping_x = false;
   c.damping_z = true;
-  const int nx = static_cast<int>(std::lround(g.length / dp));
-  const int nz = static_cast<int>(std::lround(d / dp));
   std::uint32_t id = 0;
-  for (int j = 0; j < nz; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
-    }
-  for (int k = 0; k < nl; ++k)
-    for (int i = -nb; i < nx + nb; ++i) {
-      const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z),
-                     0.f, float(-2.0 * z));
-    }
+  test::open_flume_lattice(f.ps, id, c, g, U, 5);
   // linear dispersion omega^2 = g k tanh(k d)
   const double om = 2.0 * M_PI / T;
   double k = om * om / c.gravity;
@@ -104,7 +80,7 @@ Flume make_wave_current_flume() {
   s.still_water_level = d;
   s.n_sections = 1;
   s.n_heights = 3;
-  s.x_sections = {-0.5 * w};
+  s.x_sections = {-0.5 * nb * dp};
   s.heights = {0.25 * d, 0.5 * d, 0.75 * d};
   const int rows = 1001;
   s.n_rows = rows;

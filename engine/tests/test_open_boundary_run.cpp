@@ -32,35 +32,12 @@ Flume make_flume(double U, bool write_buffers, double length = 1.0) {
   RunConfig& c = f.cfg;
   c = test::tank_config(g);
   const double dp = g.dp, d = g.depth;
-  const int nb = 8, nl = 5;
-  const double w = nb * dp;
-  c.domain_xmin = -w - 0.2;
-  c.domain_xmax = g.length + w + 0.2;
-  c.domain_zmin = -0.2;
-  c.domain_zmax = d + 0.4;
-  c.open_boundaries = true;
-  c.inlet_x = 0.0;
-  c.outlet_x = g.length;
-  c.buffer_layers = nb;
-  c.inlet_file = "inlet.dat";
-  c.current_file = "current.dat";
-  c.outlet_level = d;
-  c.obc_det_min = 1e-3;
+  const int nb = 8;
+  test::open_flume(c, g, nb);
   c.threads = 2;
-  const int nx = static_cast<int>(std::lround(g.length / dp));
   f.nz = static_cast<int>(std::lround(d / dp));
   std::uint32_t id = 0;
-  for (int j = 0; j < f.nz; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double z = (j + 0.5) * dp;
-      f.ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, test::hydrostatic_dev(c, z));
-    }
-  for (int k = 0; k < nl; ++k)
-    for (int i = -nb; i < nx + nb; ++i) {
-      const double z = -(k + 0.5) * dp;
-      f.ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, test::hydrostatic_dev(c, z), 0.f,
-                     float(-2.0 * z));
-    }
+  test::open_flume_lattice(f.ps, id, c, g, U, 5);
   if (write_buffers)
     for (int j = 0; j < f.nz; ++j)
       for (int k = 0; k < nb; ++k) {
@@ -76,7 +53,7 @@ Flume make_flume(double U, bool write_buffers, double length = 1.0) {
   s.n_heights = 1;
   s.n_rows = 2;
   s.t_end = 10;
-  s.x_sections = {-0.5 * w};
+  s.x_sections = {-0.5 * nb * dp};
   s.heights = {0.5 * d};
   s.t = {0.0, 10.0};
   s.zs = {float(d), float(d)};

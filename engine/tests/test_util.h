@@ -96,4 +96,43 @@ inline ParticleSet still_water_tank(const RunConfig& c, const TankGeometry& g) {
   return ps;
 }
 
+// An open flume over [0, L] x [0, d] (the three open-boundary test fixtures): open boundaries at
+// x = 0 and x = L with `buffer_layers` layers, inlet.dat / current.dat, outlet level d, the
+// domain box a buffer width + 0.2 m beyond the flume and 0.4 m above the surface. Sets only
+// these fields of c (absorption, damping, output as the caller wants).
+inline void open_flume(RunConfig& c, const TankGeometry& g, int buffer_layers) {
+  const double w = buffer_layers * g.dp;
+  c.domain_xmin = -w - 0.2;
+  c.domain_xmax = g.length + w + 0.2;
+  c.domain_zmin = -0.2;
+  c.domain_zmax = g.depth + 0.4;
+  c.open_boundaries = true;
+  c.inlet_x = 0.0;
+  c.outlet_x = g.length;
+  c.buffer_layers = buffer_layers;
+  c.inlet_file = "inlet.dat";
+  c.current_file = "current.dat";
+  c.outlet_level = g.depth;
+  c.obc_det_min = 1e-3;
+}
+
+// Its particles: fluid at (i+1/2, j+1/2) dp moving at (U, 0), hydrostatic; a bed of `bed_layers`
+// layers under the flume and both buffers (mDBC ghosts mirrored across z = 0). Ids from `id`.
+inline void open_flume_lattice(ParticleSet& ps, std::uint32_t& id, const RunConfig& c, const TankGeometry& g,
+                               double U, int bed_layers) {
+  const double dp = g.dp;
+  const int nx = static_cast<int>(std::lround(g.length / dp));
+  const int nz = static_cast<int>(std::lround(g.depth / dp));
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double z = (j + 0.5) * dp;
+      ps.push_back(id++, kFluid, (i + 0.5) * dp, z, float(U), 0.f, hydrostatic_dev(c, z));
+    }
+  for (int k = 0; k < bed_layers; ++k)
+    for (int i = -c.buffer_layers; i < nx + c.buffer_layers; ++i) {
+      const double z = -(k + 0.5) * dp;
+      ps.push_back(id++, kBoundary, (i + 0.5) * dp, z, 0.f, 0.f, hydrostatic_dev(c, z), 0.f, float(-2.0 * z));
+    }
+}
+
 }  // namespace wcf::test

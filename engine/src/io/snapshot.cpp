@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/run_config.h"
 #include "io/atomic_file.h"
@@ -54,30 +55,22 @@ T get(const std::vector<unsigned char>& buf, std::size_t off) {
   return v;
 }
 
-const void* field_data(const ParticleSet& ps, const std::vector<float>* p, const std::string& n) {
-  if (n == "id") return ps.id.data();
-  if (n == "type") return ps.type.data();
-  if (n == "x") return ps.x.data();
-  if (n == "z") return ps.z.data();
-  if (n == "vx") return ps.vx.data();
-  if (n == "vz") return ps.vz.data();
-  if (n == "gx") return ps.gx.data();
-  if (n == "gz") return ps.gz.data();
-  if (n == "p") return p ? p->data() : nullptr;
-  return nullptr;  // "rho" is converted from rho_dev by the writer
-}
-
-void* field_dest(ParticleSet& ps, std::vector<float>& p, const std::string& n) {
-  if (n == "id") return ps.id.data();
-  if (n == "type") return ps.type.data();
-  if (n == "x") return ps.x.data();
-  if (n == "z") return ps.z.data();
-  if (n == "vx") return ps.vx.data();
-  if (n == "vz") return ps.vz.data();
-  if (n == "gx") return ps.gx.data();
-  if (n == "gz") return ps.gz.data();
-  if (n == "p") return p.data();
-  return nullptr;  // "rho" is converted to rho_dev by the reader
+// The column of field n: in ps, or p for "p" (a null p: none). nullptr for "rho" (converted
+// from / to rho_dev by the writer and the reader) and for names without a column. Const for the
+// writer, mutable for the reader.
+template <class PS, class PV>
+auto field_column(PS& ps, PV* p, const std::string& n) {
+  using Ptr = std::conditional_t<std::is_const_v<PS>, const void*, void*>;
+  if (n == "id") return Ptr(ps.id.data());
+  if (n == "type") return Ptr(ps.type.data());
+  if (n == "x") return Ptr(ps.x.data());
+  if (n == "z") return Ptr(ps.z.data());
+  if (n == "vx") return Ptr(ps.vx.data());
+  if (n == "vz") return Ptr(ps.vz.data());
+  if (n == "gx") return Ptr(ps.gx.data());
+  if (n == "gz") return Ptr(ps.gz.data());
+  if (n == "p" && p) return Ptr(p->data());
+  return Ptr(nullptr);
 }
 
 }  // namespace
@@ -145,7 +138,7 @@ void write_snapshot(const std::string& path, const ParticleSet& ps, const std::v
       rho.resize(n);
       for (std::size_t a = 0; a < n; ++a) rho[a] = static_cast<float>(rho0 + ps.rho_dev[a]);
     }
-    out.write(names[i] == "rho" ? rho.data() : field_data(ps, p, names[i]), bytes);
+    out.write(names[i] == "rho" ? rho.data() : field_column(ps, p, names[i]), bytes);
     out.write(zeros, pad8(bytes) - bytes);
   }
   if (out.bytes_written() != file_bytes)
@@ -253,7 +246,7 @@ Snapshot read_snapshot(const std::string& path, double rho0) {
         s.particles.rho_dev[i] = static_cast<float>(
             (e.dtype == kF64 ? get<double>(raw, 8 * i) : double(get<float>(raw, 4 * i))) - rho0);
     } else {
-      in.read(static_cast<char*>(field_dest(s.particles, p, e.name)), static_cast<std::streamsize>(e.bytes));
+      in.read(static_cast<char*>(field_column(s.particles, &p, e.name)), static_cast<std::streamsize>(e.bytes));
       if (!in) fail("cannot read the array of field '" + e.name + "'");
     }
     s.fields.push_back(e.name);
