@@ -30,12 +30,18 @@ ROOT = Path(__file__).resolve().parents[1]
 CASES = {"test03": ROOT / "cases/paper/test03_focused_wave.xml",
          "test12": ROOT / "cases/paper/test12_focused_power_opposing.xml"}
 DOMAIN = 11.0  # the paper's measured domain [m] before the damping zone (x0 of the damping zone)
-COLUMNS = ["case", "point", "axis", "profile", "dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "length_m",
+COLUMNS = ["case", "point", "axis", "profile", "dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "absorb",
+           "length_m",
            "t_focus", "t_end", "rmse_eta", "rmse_u", "rmse_w", "rmse_mean", "wall_s", "engine_s",
            "particles", "steps", "card", "backend", "status", "reason"]
 INLETS = ("h1", "h3", "h5", "exact")
 # bed friction: the case's own physics.visc_boundary_factor, or forced no-slip (1) / free-slip (0)
 BEDS = {"case": None, "noslip": 1.0, "freeslip": 0.0}
+# the inlet's absorption of what travels back out through it (open_boundary.inlet_absorption): the
+# case's own (gencase's auto: off with waves), or forced off / Flather (docs/engine.md "Absorbing
+# open boundaries"). With waves in test 3 (dp 0.06, 10.1 s, CPU) Flather closed the inlet's mass
+# balance (+3.6 against -21.6 kg/m) but moved u and w in opposite directions: docs/tradeoff.md.
+ABSORBS = ("case", "none", "flather")
 
 
 def _campaign():
@@ -62,6 +68,7 @@ class Point:
     damping_m: float = 11.0
     cfl: float = 0.2
     bed: str = "case"  # a key of BEDS
+    absorb: str = "case"  # one of ABSORBS
     t_focus: float | None = None
     t_end: float | None = None
 
@@ -69,6 +76,7 @@ class Point:
     def name(self) -> str:
         return (f"dp{self.dp:g}_c{self.c0:g}_{self.eos}_{self.inlet}_damp{self.damping_m:g}_cfl{self.cfl:g}"
                 + (f"_{self.bed}" if self.bed != "case" else "")
+                + (f"_in{self.absorb}" if self.absorb != "case" else "")
                 + (f"_tf{self.t_focus:g}" if self.t_focus is not None else "")
                 + (f"_te{self.t_end:g}" if self.t_end is not None else ""))
 
@@ -82,6 +90,8 @@ class Point:
             raise ValueError(f"inlet {self.inlet!r}: expected one of {', '.join(INLETS)}")
         if self.bed not in BEDS:
             raise ValueError(f"bed {self.bed!r}: expected one of {', '.join(BEDS)}")
+        if self.absorb not in ABSORBS:
+            raise ValueError(f"absorb {self.absorb!r}: expected one of {', '.join(ABSORBS)}")
         L = self.length()
         out = [f"particles.dp={self.dp:g}", f"constants.c0={self.c0:g}", f"physics.eos={self.eos}",
                f"physics.cfl={self.cfl:g}", f"geometry.length={L:.10g}", f"damping.x0={DOMAIN:g}",
@@ -92,6 +102,8 @@ class Point:
             out += ["open_boundary.inlet_model=heights", f"open_boundary.inlet_heights={self.inlet[1:]}"]
         if BEDS[self.bed] is not None:
             out.append(f"physics.visc_boundary_factor={BEDS[self.bed]:g}")
+        if self.absorb != "case":
+            out.append(f"open_boundary.inlet_absorption={self.absorb}")
         if self.t_focus is not None:
             out.append(f"waves.t_focus={self.t_focus:g}")
         if self.t_end is not None:
@@ -111,10 +123,11 @@ def profiles(fine: bool = False, t_focus_cpu: float = 10.0) -> dict[str, Profile
     paper = Profile(Point(dp=0.02, c0=109.6),
                     {"dp": dps, "c0": c0s, "eos": ("morris", "tait"), "eos_c0": (("tait", 175.4),),
                      "inlet": INLETS, "damping_m": (6.0, 11.0), "cfl": (0.1, 0.15, 0.2, 0.25, 0.3),
-                     "dp_x_c0": tuple((d, c) for d in dps for c in c0s), "bed": ("noslip", "freeslip")})
+                     "dp_x_c0": tuple((d, c) for d in dps for c in c0s), "bed": ("noslip", "freeslip"),
+                     "absorb": ("flather",)})
     cpu = Profile(Point(dp=0.06, c0=43.8, damping_m=6.0, t_focus=t_focus_cpu, t_end=t_focus_cpu + 0.1),
                   {"cfl": (0.3,), "eos": ("tait",), "inlet": ("exact", "h1", "h5"), "c0": (77.5,),
-                   "damping_m": (11.0,), "dp": (0.05,), "bed": ("noslip", "freeslip")})
+                   "damping_m": (11.0,), "dp": (0.05,), "bed": ("noslip", "freeslip"), "absorb": ("flather",)})
     return {"paper": paper, "cpu": cpu}
 
 
@@ -168,7 +181,8 @@ def point_row(case: str, profile: str, axis: str, p: Point, case_dir: Path) -> d
     """One CSV row: settings, RMSEs (Eqs. 33-35 by postproc compare), wall time, particles, steps, card."""
     row = {k: "" for k in COLUMNS}
     row.update(case=case, point=p.name, axis=axis, profile=profile, dp=p.dp, c0=p.c0, eos=p.eos,
-               inlet=p.inlet, damping_m=p.damping_m, cfl=p.cfl, bed=p.bed, length_m=round(p.length(), 6))
+               inlet=p.inlet, damping_m=p.damping_m, cfl=p.cfl, bed=p.bed, absorb=p.absorb,
+               length_m=round(p.length(), 6))
     try:
         doc = json.loads((case_dir / "case.json").read_text(encoding="utf-8"))
         row["t_focus"] = doc["waves"]["t_focus"]
@@ -263,7 +277,9 @@ def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s"
         for i, r in enumerate(front):
             ax.annotate(f"{r['axis']}: dp {r['dp']}, c0 {r['c0']}, {r['eos']}, {r['inlet']},\n"
                         f"damp {r['damping_m']} m, CFL {r['cfl']}"
-                        + (f", bed {r['bed']}" if r.get("bed") not in (None, "", "case") else ""),
+                        + (f", bed {r['bed']}" if r.get("bed") not in (None, "", "case") else "")
+                        + (f", inlet absorption {r['absorb']}" if r.get("absorb") not in (None, "", "case")
+                           else ""),
                         (_f(r[cost]), _f(r[q])),
                         fontsize=6.5, xytext=(4, 4 if i % 2 == 0 else -18), textcoords="offset points")
         rec = recommend(pts, q, cost)
@@ -289,12 +305,12 @@ def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s"
 # command line
 
 def _parse_value(field_name: str, text: str) -> object:
-    return text if field_name in ("eos", "inlet", "bed") else float(text)
+    return text if field_name in ("eos", "inlet", "bed", "absorb") else float(text)
 
 
 def apply_base(prof: Profile, base: Sequence[str], only: Sequence[str]) -> Profile:
     """--base FIELD=VALUE changes the base point; --only AXIS=V1/V2 keeps those values of an axis
-    (simple axes: dp, c0, eos, inlet, damping_m, cfl, bed)."""
+    (simple axes: dp, c0, eos, inlet, damping_m, cfl, bed, absorb)."""
     b = prof.base
     for item in base:
         k, _, v = item.partition("=")

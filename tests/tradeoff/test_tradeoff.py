@@ -27,7 +27,8 @@ def test_grid_is_one_axis_at_a_time_plus_the_cross():
         if axis in ("base", "dp_x_c0", "eos_c0"):
             continue
         # exactly one setting differs from the base
-        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed") if getattr(p, f) != getattr(base, f)]
+        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "absorb")
+                if getattr(p, f) != getattr(base, f)]
         assert diff == [axis], (axis, p)
     # 6 dp x 4 c0 cross, every pair present
     assert {(p.dp, p.c0) for _, p in pts} >= {(d, c) for d in (0.06, 0.05, 0.04, 0.03, 0.025, 0.02)
@@ -58,6 +59,17 @@ def test_point_overrides_make_a_valid_case(tmp_path):
     assert "physics.visc_boundary_factor=1" in T.Point(dp=0.06, c0=43.8, bed="noslip").overrides()
     with pytest.raises(ValueError, match="bed"):
         T.Point(dp=0.02, c0=109.6, bed="rough").overrides()
+    # the inlet-absorption axis: likewise the case's own unless forced, and gencase takes it
+    assert not any("inlet_absorption" in o for o in p.overrides())
+    fl = T.Point(dp=0.06, c0=43.8, absorb="flather", t_end=0.2)
+    assert "open_boundary.inlet_absorption=flather" in fl.overrides() and fl.name.endswith("_inflather_te0.2")
+    argv = [str(T.CASES["test03"]), str(tmp_path / "fl")]
+    for o in fl.overrides():
+        argv += ["--set", o]
+    assert main(argv) == 0
+    assert "inlet_absorption = flather" in (tmp_path / "fl" / "run.conf").read_text()
+    with pytest.raises(ValueError, match="absorb"):
+        T.Point(dp=0.02, c0=109.6, absorb="sponge").overrides()
 
 
 def _rows(pairs):
