@@ -19,6 +19,10 @@
 namespace wcf {
 
 struct EosMorris {
+  // p and c of a neighbour cost a multiply (c: none) from its rho - rho0, which the pair loop has
+  // loaded anyway, so interact_fluid computes them instead of loading the p and c arrays (8 bytes
+  // fewer per neighbour; the same floats: pressure_from_dev is what filled p).
+  static constexpr bool kCheapFromDev = true;
   float rho0 = 1000.f;
   float c0 = 1.f;
   float c02 = 1.f;
@@ -40,6 +44,7 @@ struct EosMorris {
 };
 
 struct EosTait {
+  static constexpr bool kCheapFromDev = false;  // expm1f / log1pf per neighbour: load p and c
   float rho0 = 1000.f;
   float c0 = 1.f;
   float gamma = 7.f;

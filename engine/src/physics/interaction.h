@@ -24,7 +24,8 @@ struct ParticleView {
   const float* vz;
   const float* rho_dev;  // rho - rho0 (eos.h)
   const float* p;        // pressure from the EOS (computed before the gather)
-  const float* c;  // speed of sound from the EOS
+  const float* c;  // speed of sound from the EOS (interact_fluid reads p and c of a neighbour
+                   // only where the EOS is not cheap to evaluate: EosMorris::kCheapFromDev)
   const float* gx;
   const float* gz;
 };
@@ -67,9 +68,17 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
     const float amu = mu < 0.f ? -mu : mu;
     mu_max = amu > mu_max ? amu : mu_max;
     const float rhoa = ph.rho0 + deva;
-    const float pi = ph.visc.pi(vr, mu, ca, P.c[b], rhoa, rhob) *
+    float pb, cb;  // neighbour pressure and sound speed: from rho_b - rho0 where that is cheap
+    if constexpr (Phys::Eos::kCheapFromDev) {
+      pb = ph.eos.pressure_from_dev(devb);
+      cb = ph.eos.sound_speed_from_dev(devb);
+    } else {
+      pb = P.p[b];
+      cb = P.c[b];
+    }
+    const float pi = ph.visc.pi(vr, mu, ca, cb, rhoa, rhob) *
                      (is_fluid_like(tb) ? 1.f : ph.visc_boundary_factor);
-    const float coef = momentum_pair_coef(mb, pa, P.p[b], rhoa, rhob, pi, f);
+    const float coef = momentum_pair_coef(mb, pa, pb, rhoa, rhob, pi, f);
     ax -= coef * dx;
     az -= coef * dz;
     const float volb = mb / rhob;
