@@ -245,7 +245,7 @@ TEST(Restart, CheckRestorableNamesEachDefect) {
   for (std::size_t i = 0; i < good.active.size(); ++i) max_id = std::max<std::uint64_t>(max_id, good.active.id[i]);
   for (std::size_t i = 0; i < good.inactive.size(); ++i) max_id = std::max<std::uint64_t>(max_id, good.inactive.id[i]);
   good.next_id = max_id + 1;
-  EXPECT_EQ(check_restorable(good, true), max_id);
+  EXPECT_NO_THROW(check_restorable(good, true));
   auto refused = [](const SolverState& s, bool obc) -> std::string {
     try {
       check_restorable(s, obc);

@@ -19,7 +19,7 @@ std::string Instability::describe() const {
   return buf;
 }
 
-std::uint64_t check_restorable(const SolverState& s, bool open_boundaries) {
+void check_restorable(const SolverState& s, bool open_boundaries) {
   auto fail = [](const std::string& what) { throw InputError("restart state: " + what); };
   if (!(std::isfinite(s.t) && s.t >= 0)) fail("time " + std::to_string(s.t) + " is not finite and >= 0");
   if (s.active.size() == 0) fail("no particles");
@@ -42,7 +42,6 @@ std::uint64_t check_restorable(const SolverState& s, bool open_boundaries) {
   if (open_boundaries && s.next_id <= max_id)
     fail("next id " + std::to_string(s.next_id) + " is not above the largest id " +
          std::to_string(max_id));
-  return max_id;
 }
 
 void Solver::save(SolverState&) {

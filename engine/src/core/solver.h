@@ -87,8 +87,8 @@ struct SolverState {
 // The checks of a state to restore that do not depend on the backend: time finite and >= 0,
 // particles present and within 32-bit indices, types valid (the reservoir holds only buffer
 // particles, and only with open boundaries), next_id above every id. Throws InputError
-// ("restart state: ..."). Returns the largest id.
-std::uint64_t check_restorable(const SolverState& s, bool open_boundaries);
+// ("restart state: ...").
+void check_restorable(const SolverState& s, bool open_boundaries);
 
 // An in-run probe (docs/engine.md "Probes"; physics/probe.h): a surface-elevation gauge at x
 // or a velocity gauge at (x, z), engine frame.
