@@ -39,8 +39,8 @@ INLETS = ("h1", "h3", "h5", "exact")
 BEDS = {"case": None, "noslip": 1.0, "freeslip": 0.0}
 # the inlet's absorption of what travels back out through it (open_boundary.inlet_absorption): the
 # case's own (gencase's auto: off with waves), or forced off / Flather (docs/engine.md "Absorbing
-# open boundaries"). With waves in test 3 (dp 0.06, 10.1 s, CPU) Flather closed the inlet's mass
-# balance (+3.6 against -21.6 kg/m) but moved u and w in opposite directions: docs/tradeoff.md.
+# open boundaries"). With waves in test 3 (dp 0.06, 10.1 s, CPU) Flather evened the inlet's
+# exchange and halved the level offset but moved u and w in opposite directions: docs/tradeoff.md.
 ABSORBS = ("case", "none", "flather")
 
 
