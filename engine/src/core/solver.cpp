@@ -34,7 +34,7 @@ void check_restorable(const SolverState& s, bool open_boundaries) {
     max_id = std::max<std::uint64_t>(max_id, s.active.id[i]);
   }
   for (std::size_t i = 0; i < s.inactive.size(); ++i) {
-    if (s.inactive.type[i] != kInlet && s.inactive.type[i] != kOutlet)
+    if (!is_buffer(s.inactive.type[i]))
       fail("inactive particle " + std::to_string(i) + " has type " +
            std::to_string(s.inactive.type[i]) + " (expected 2 or 3)");
     max_id = std::max<std::uint64_t>(max_id, s.inactive.id[i]);

@@ -22,6 +22,8 @@ constexpr int kNumTypes = 4;
 
 // Fluid-like particles move and carry the fluid equations (types 0, 2, 3).
 WCF_HD inline bool is_fluid_like(std::uint8_t t) { return t != kBoundary; }
+// Open-boundary buffer particles (types 2, 3): their motion is imposed.
+WCF_HD inline bool is_buffer(std::uint8_t t) { return t == kInlet || t == kOutlet; }
 
 enum class EosKind { morris, tait };
 enum class DiffusionKind { none, fourtakas };

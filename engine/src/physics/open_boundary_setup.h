@@ -120,7 +120,6 @@ ObcSetup setup_open_boundary_particles(const RunConfig& cfg, const OpenBoundaryI
   obc_zones(cfg, r.zones);
   const double dp = cfg.dp;
   const double w = r.zones[0].width;
-  auto is_buffer = [](std::uint8_t t) { return t == kInlet || t == kOutlet; };
   std::uint32_t max_id = 0;
   const double tol = 1e-6 * w;
   for (std::size_t i = 0; i < ps.size(); ++i) {

@@ -354,7 +354,6 @@ class SolverCpu final : public Solver {
     }
   }
 
-  static bool is_buffer(std::uint8_t t) { return t == kInlet || t == kOutlet; }
 
   float hydrostatic(float zs, double z) const {  // rho - rho0
     return hydrostatic_density_dev(ph_.eos, ph_.rho0, ph_.gravity, zs, static_cast<float>(z));

@@ -325,7 +325,7 @@ __global__ void lists_kernel(std::uint32_t n, const std::uint8_t* type, std::uin
   const bool live = a < n && a < ctl->n_act;
   const std::uint8_t t = live ? type[a] : static_cast<std::uint8_t>(kFluid);
   const bool is_b = live && t == kBoundary;
-  const bool is_o = live && (t == kInlet || t == kOutlet);
+  const bool is_o = live && is_buffer(t);
   const unsigned int mb = __ballot_sync(0xffffffffu, is_b);
   const unsigned int mo = __ballot_sync(0xffffffffu, is_o);
   const unsigned int lane = threadIdx.x & 31u;
@@ -969,7 +969,7 @@ __global__ void obc_blocked_kernel(std::uint32_t n, ObcParams O, const double* x
   if (a >= n || a >= ctl->n_live) return;
   const std::uint8_t t = type[a];
   const bool stayer = a < ctl->n_act
-                          ? ((act[a] == kObcKeep || act[a] == kObcDeactivate) && (t == kInlet || t == kOutlet))
+                          ? ((act[a] == kObcKeep || act[a] == kObcDeactivate) && is_buffer(t))
                           : true;
   if (!stayer) return;
   const int k = zone_of_type(t);
@@ -1163,7 +1163,7 @@ __global__ void impose_kernel(const std::uint32_t* list, const unsigned int* cou
   for (unsigned int i = blockIdx.x * blockDim.x + threadIdx.x; i < m; i += gridDim.x * blockDim.x) {
     const std::uint32_t a = list[i];
     const std::uint8_t t = P.type[a];
-    if (t != kInlet && t != kOutlet) continue;  // (never: the list holds buffer slots only)
+    if (!is_buffer(t)) continue;  // (never: the list holds buffer slots only)
     const BufferImposed r = buffer_impose(a, *st, P, G, ph);
     vx[a] = r.vx;
     vz[a] = r.vz;
@@ -1196,7 +1196,7 @@ __global__ void __launch_bounds__(kGhostHelpers * kPB) impose_split_kernel(
     const unsigned int i = base + l;
     const std::uint32_t a = i < m ? list[i] : kNoParticle;
     const std::uint8_t t = a != kNoParticle ? P.type[a] : static_cast<std::uint8_t>(kFluid);
-    const bool on = t == kInlet || t == kOutlet;  // (always, for i < m)
+    const bool on = is_buffer(t);  // (always, for i < m)
     const double xg = on ? buffer_ghost_x(S.zone[zone_of_type(t)], P.x[a]) : 0.0;
     const double zg = on ? P.z[a] : 0.0;
     const MdbcSums s = split_ghost_sums(sh, on, xg, zg, P, G, ph, AcceptFluid{}, j, l);
