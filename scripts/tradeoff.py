@@ -118,7 +118,7 @@ class Profile:
 
 
 def profiles(fine: bool = False, t_focus_cpu: float = 10.0) -> dict[str, Profile]:
-    dps = (0.06, 0.05, 0.04, 0.03, 0.025, 0.02) + ((0.015, 0.01) if fine else ())
+    dps = (0.06, 0.05, 0.0375, 0.03, 0.025, 0.02) + ((0.015, 0.01) if fine else ())
     c0s = (43.8, 77.5, 109.6, 175.4)
     paper = Profile(Point(dp=0.02, c0=109.6),
                     {"dp": dps, "c0": c0s, "eos": ("morris", "tait"), "eos_c0": (("tait", 175.4),),

@@ -273,7 +273,7 @@ TEST(CudaRestart, SaveRestoreContinuesBitForBitAndRefusesMisfits) {
   {
     SolverState bad = st;  // far more particles than the capacity
     for (int r = 0; r < 4; ++r)
-      for (std::size_t i = 0, n = bad.inactive.size(); i < n; ++i) bad.inactive.append_from(st.inactive, i);
+      for (std::size_t i = 0, n = st.inactive.size(); i < n; ++i) bad.inactive.append_from(st.inactive, i);
     for (int r = 0; r < 10; ++r)  // (capacity: initial slots + max(25 %, 4096))
       for (std::size_t i = 0; i < st.active.size(); ++i) bad.active.append_from(st.active, i);
     expect_refused(bad, "slots of the CUDA backend");

@@ -31,9 +31,24 @@ def test_grid_is_one_axis_at_a_time_plus_the_cross():
                 if getattr(p, f) != getattr(base, f)]
         assert diff == [axis], (axis, p)
     # 6 dp x 4 c0 cross, every pair present
-    assert {(p.dp, p.c0) for _, p in pts} >= {(d, c) for d in (0.06, 0.05, 0.04, 0.03, 0.025, 0.02)
+    assert {(p.dp, p.c0) for _, p in pts} >= {(d, c) for d in (0.06, 0.05, 0.0375, 0.03, 0.025, 0.02)
                                               for c in (43.8, 77.5, 109.6, 175.4)}
     assert any(p.eos == "tait" and p.c0 == 175.4 for _, p in pts)  # Appendix A.3
+
+
+@pytest.mark.parametrize("case", sorted(T.CASES))
+def test_every_grid_point_is_a_case_gencase_accepts(case):
+    """Each point's overrides pass gencase's checks (depth and length whole numbers of dp, ...)
+    for both cases and both profiles, fine spacings included: a device call must not find out.
+    (dp 0.04, the issue's, is not a whole fraction of the 1.5-m depth: the grid has 0.0375.)"""
+    from gencase.cli import load
+
+    for name, prof in T.profiles(fine=True).items():
+        for axis, p in T.grid(prof):
+            try:
+                load(str(T.CASES[case]), list(p.overrides()))
+            except Exception as e:  # noqa: BLE001 - report which point
+                pytest.fail(f"{case} {name} {axis} {p.name}: {e}")
 
 
 def test_point_overrides_make_a_valid_case(tmp_path):
