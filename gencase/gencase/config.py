@@ -42,7 +42,7 @@ class ConstantsConfig:
     g: float = 9.81  # gravity [m/s^2], acting in -z
     rho0: float = 1000.0  # reference density [kg/m^3] (the paper's value, below Eq. 11)
     c0: Optional[float] = None  # speed of sound [m/s]; None: derived from c0_coef
-    c0_coef: float = 20.0  # coefficient of sqrt(g d_ref) (DualSPHysics' coefsound default)
+    c0_coef: float = 28.6  # coefficient of sqrt(g d_ref): the paper's 109.6 m/s at d = 1.5 m (docs/tradeoff.md "Defaults")
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class PhysicsConfig:
     delta: float = 0.1  # density diffusion delta (Eq. 9)
     eos: EosKind = "morris"  # Eq. 12 (morris) or Eq. 11 (tait)
     tait_gamma: float = 7.0  # Tait exponent (Eq. 11)
-    cfl: float = 0.2  # CFL number (paper section 2.1)
+    cfl: float = 0.3  # CFL number (the paper's 0.2, section 2.1, costs 1.5x the steps: docs/tradeoff.md "Defaults")
     boundary: BoundaryKind = "mdbc"  # modified dynamic boundary condition (paper section 2.2)
     mdbc_det_min: float = 1e-3  # below this determinant mDBC falls back to Shepard (first order above)
     wall_guard: float = 0.1  # kappa: push-back K = kappa c0^2/dp^2 on fluid inside an mDBC wall (0: off)

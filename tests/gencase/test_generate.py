@@ -136,7 +136,7 @@ def test_run_conf_has_exactly_the_documented_keys(tmp_path, write_case, run_cli)
     assert float(conf["h"]) == pytest.approx(1.5 * math.sqrt(2) * 0.02, rel=1e-15)
     assert float(conf["mass_fluid"]) == pytest.approx(RHO0 * 0.02**2, rel=1e-15)
     assert conf["eos"] == "morris" and conf["boundary"] == "mdbc" and conf["density_diffusion"] == "fourtakas"
-    assert float(conf["visc_alpha"]) == 0.01 and float(conf["delta"]) == 0.1 and float(conf["cfl"]) == 0.2
+    assert float(conf["visc_alpha"]) == 0.01 and float(conf["delta"]) == 0.1 and float(conf["cfl"]) == 0.3
     assert float(conf["still_water_level"]) == 0.2
     assert float(conf["rho_min"]) < RHO0 < float(conf["rho_max"])
     # domain box holds every particle with a margin of at least 2h
