@@ -333,6 +333,8 @@ def _points(args: argparse.Namespace) -> list[tuple[str, Point]]:
     prof = apply_base(prof, args.base or [], args.only or [])
     axes = [a.strip() for a in args.axes.split(",") if a.strip()] if args.axes else None
     pts = grid(prof, axes)
+    if args.no_base:  # measured already (an earlier device call): the axes only
+        pts = [ap for ap in pts if ap[0] != "base"]
     if args.max_points:
         pts = pts[: args.max_points]
     return pts
@@ -413,6 +415,8 @@ def build_parser() -> argparse.ArgumentParser:
         s.add_argument("--fine", action="store_true", help="add dp 0.015 and 0.01 (device time permitting)")
         s.add_argument("--t-focus-cpu", type=float, default=10.0, help="profile cpu: moved focus time [s]")
         s.add_argument("--max-points", type=int, default=0, help="only the first N points (0: all)")
+        s.add_argument("--no-base", action="store_true",
+                       help="leave the base point out (measured in an earlier call; merge the CSVs after)")
         s.add_argument("--base", action="append", metavar="FIELD=VALUE",
                        help="change the profile's base point (dp, c0, eos, inlet, damping_m, cfl, t_focus, t_end)")
         s.add_argument("--only", action="append", metavar="AXIS=V1/V2",

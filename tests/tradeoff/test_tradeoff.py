@@ -36,6 +36,19 @@ def test_grid_is_one_axis_at_a_time_plus_the_cross():
     assert any(p.eos == "tait" and p.c0 == 175.4 for _, p in pts)  # Appendix A.3
 
 
+def test_only_and_no_base_select_the_points_a_device_call_runs():
+    """--only keeps the named axis values around the --base point; --no-base drops the base
+    (measured in an earlier call) and nothing else."""
+    args = T.build_parser().parse_args(["list", "--base", "dp=0.05", "--only", "dp=0.02/0.03",
+                                        "--only", "cfl=0.15"])
+    pts = T._points(args)
+    assert [(a, p.dp, p.cfl) for a, p in pts] == [("base", 0.05, 0.2), ("dp", 0.02, 0.2),
+                                                   ("dp", 0.03, 0.2), ("cfl", 0.05, 0.15)]
+    args = T.build_parser().parse_args(["list", "--base", "dp=0.05", "--only", "dp=0.02/0.03",
+                                        "--only", "cfl=0.15", "--no-base"])
+    assert [p.name for _, p in T._points(args)] == [p.name for _, p in pts[1:]]
+
+
 @pytest.mark.parametrize("case", sorted(T.CASES))
 def test_every_grid_point_is_a_case_gencase_accepts(case):
     """Each point's overrides pass gencase's checks (depth and length whole numbers of dp, ...)
