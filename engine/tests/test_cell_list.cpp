@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -94,4 +95,79 @@ TEST(CellList, StableCountingSortKeepsOrderWithinCells) {
   const std::vector<std::uint32_t> expect = {0, 2, 4, 1, 3};
   EXPECT_EQ(cl.order(), expect);
   EXPECT_EQ(cl.cell_start()[1], 3u);  // cell 0 holds 3 particles
+}
+
+// One neighbour list per step (docs/engine.md "Step structure"): the corrector gathers over the
+// list of t^n at the half-step positions. A pair that list misses came from beyond the stencil
+// (r^n >= the cell side 2h(1 + 1e-6)) to within 2h, so r >= 2h - 2 delta with delta the largest
+// displacement: its kernel weight is at most 5 (delta/h)^4 of W(0) (Wendland: (1 - q/2)^4 (2q + 1)).
+// Checked at delta/h = 1e-3 (CFL 0.3, |v| 0.7 m/s, c0 109.6 m/s: the half step moves 1e-3 h) and,
+// so that the check can fail, at delta/h = 0.3, where the stale list misses pairs of real weight.
+namespace {
+
+struct StaleListMisses {
+  std::size_t pairs = 0, missed = 0;
+  double max_missed_w = 0;  // of W(0)
+};
+
+StaleListMisses stale_list_misses(double delta_over_h, unsigned seed) {
+  const double h = 0.05;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0.0, 2.0), uz(0.0, 0.8), ud(-1.0, 1.0);
+  std::vector<double> x, z;
+  for (int i = 0; i < 4000; ++i) {
+    x.push_back(ux(rng));
+    z.push_back(uz(rng));
+  }
+  CellList cl;
+  cl.configure(-0.2, 2.2, -0.2, 1.0, 2.0 * h * (1.0 + 1e-6));
+  cl.build(x.data(), z.data(), x.size());
+  // reordered by cell as between steps (manage_particles), then the list of t^n
+  std::vector<double> xs(x.size()), zs(z.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    xs[k] = x[cl.order()[k]];
+    zs[k] = z[cl.order()[k]];
+  }
+  cl.build(xs.data(), zs.data(), xs.size());
+  cl.set_identity_order();
+  // the half step: every particle moves by at most delta (a random direction and length)
+  std::vector<double> xn = xs, zn = zs;
+  for (std::size_t k = 0; k < xn.size(); ++k) {
+    double dx = ud(rng), dz = ud(rng);
+    const double len = std::sqrt(dx * dx + dz * dz);
+    const double s = delta_over_h * h * std::fabs(ud(rng)) / std::max(len, 1e-12);
+    xn[k] += dx * s;
+    zn[k] += dz * s;
+  }
+  const CellGridView v = cl.view();
+  StaleListMisses m;
+  for (std::size_t a = 0; a < xn.size(); ++a) {
+    std::vector<char> seen(xn.size(), 0);
+    v.for_each_candidate(xn[a], zn[a], [&](std::uint32_t b) { seen[b] = 1; });
+    for (std::size_t b = 0; b < xn.size(); ++b) {
+      const double dx = xn[a] - xn[b], dz = zn[a] - zn[b];
+      const double r = std::sqrt(dx * dx + dz * dz);
+      if (b == a || r >= 2.0 * h) continue;
+      ++m.pairs;
+      if (seen[b]) continue;
+      ++m.missed;
+      const double t = 1.0 - 0.5 * r / h;
+      m.max_missed_w = std::max(m.max_missed_w, t * t * t * t * (2.0 * r / h + 1.0));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(CellList, ListOfTnMissesOnlyNegligiblePairsAtTheHalfStep) {
+  const double d = 1e-3;
+  const StaleListMisses m = stale_list_misses(d, 777);
+  EXPECT_GT(m.pairs, 50000u);
+  EXPECT_LE(m.max_missed_w, 5.0 * d * d * d * d) << m.missed << " pairs missed";
+  EXPECT_LT(double(m.missed), 1e-3 * double(m.pairs));
+  // far larger moves than a half step: the stale list misses pairs of real weight
+  const StaleListMisses big = stale_list_misses(0.3, 777);
+  EXPECT_GT(big.missed, 0u);
+  EXPECT_GT(big.max_missed_w, 1e-4);
 }

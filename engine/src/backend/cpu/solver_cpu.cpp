@@ -106,8 +106,10 @@ class SolverCpu final : public Solver {
       ps_.rho_dev[a] = s.rho_dev;
     }
 
-    // ---- corrector: forces at t^{n+1/2}; cell list rebuilt (particles moved)
-    cells_.build(ps_.x.data(), ps_.z.data(), ps_.size());
+    // ---- corrector: forces at t^{n+1/2} over the cell list of t^n (one neighbour list per
+    // step, as the CUDA backend; docs/engine.md "Step structure": a pair it can miss comes
+    // within 2h from beyond the stencil during the half step, at a kernel weight of
+    // at most 5 (delta/h)^4 of the peak, 1e-11)
     impose_buffer_conditions(t_ + 0.5 * dt, true);
     TimestepTerms tt2;
     compute_forces(tt2, pairs);

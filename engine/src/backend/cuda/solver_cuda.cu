@@ -9,9 +9,9 @@
 //   [mDBC boundary densities, over the boundary list]; gather (forces at t^n; max |f|^2,
 //   max |mu|, max c, pairs)
 //   dt kernel: CFL step (physics/timestep.h), dt collapse, dt = min(dt_cfl, t_end - t)
-//   predictor -> current arrays; keys of the half-step positions
-//   sort again -> order2, cell starts (the cell list is rebuilt, the arrays are not moved)
-//   [mDBC]; gather (forces at t^{n+1/2}); corrector + guards (lowest failing index)
+//   predictor -> current arrays (the same sorted slots)
+//   [mDBC]; gather (forces at t^{n+1/2}, over the cell list of t^n: one list per step);
+//   corrector + guards (lowest failing index)
 //   finish kernel: t += dt, step++, one StepRecord; stop flag at an output time, a probe
 //   time (in-run probes: the driver samples between steps), t_end, max_steps, an instability
 //   or a full record buffer.
@@ -31,7 +31,7 @@
 //   buffer particles that stay, create the accepted new buffer particles (one thread, in slot
 //   order: deterministic, ids from a device counter) -> sort/permute as above ->
 //   [absorbing strips' reduction + Flather update] -> buffer_impose -> forces ... ->
-//   obc state at t + dt/2 -> predictor -> cell list 2 -> buffer_impose -> forces ->
+//   obc state at t + dt/2 -> predictor -> buffer_impose -> forces ->
 //   corrector + damping + guards + reservoir advance.
 #include "backend/cuda/solver_cuda.h"
 
@@ -687,14 +687,13 @@ struct CurView {
 };
 
 // Predictor (physics/symplectic.h) into the current arrays; moves the sorted static fields
-// into place; EOS of the new densities; cell keys of the half-step positions.
+// into place; EOS of the new densities (the corrector reuses the cell list of t^n).
 template <class Phys>
 __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
                                  const std::uint32_t* tid, const std::uint8_t* ttype,
                                  const float* tgx, const float* tgz, std::uint32_t* id,
                                  std::uint8_t* type, float* gx, float* gz, const float* ax,
-                                 const float* az, const float* drho, float* p, float* c,
-                                 CellGridView G, std::uint32_t ncells, std::uint32_t* keys, Phys ph,
+                                 const float* az, const float* drho, float* p, float* c, Phys ph,
                                  const Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t a = blockIdx.x * blockDim.x + threadIdx.x;
@@ -711,7 +710,6 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
     C.vx[a] = S.vx[a];
     C.vz[a] = S.vz[a];
     C.rho_dev[a] = S.rho_dev[a];
-    keys[a] = a < ctl->n_live ? ncells : ncells + 1;
     return;
   }
   float rho_dev;
@@ -739,7 +737,6 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
   C.rho_dev[a] = rho_dev;
   p[a] = ph.eos.pressure_from_dev(rho_dev);
   c[a] = ph.eos.sound_speed_from_dev(rho_dev);
-  keys[a] = static_cast<std::uint32_t>(G.cell_index(x, z));
 }
 
 // Damping zone of the step (physics/damping.h), off when !on.
@@ -1587,8 +1584,8 @@ class SolverCuda final : public Solver {
 
   // ---- in-run probes (core/solver.h; the CPU's sample_probes): between steps, when no
   // look-ahead step is pending (look-ahead batches stop at every probe time, finish_kernel).
-  // A cell list of the current positions (as the CPU builds one: the step's last list is from
-  // the half step) into start2_/order2_, which the next step rebuilds before reading them, so
+  // A cell list of the current positions (as the CPU builds one: the step's list is from t^n)
+  // into start2_/order2_, which no step reads (the step's list is start1_ in sorted order), so
   // sampling changes nothing in the run; then one block per probe; only the values come back.
   bool supports_probes() const override { return true; }
 
@@ -1792,8 +1789,8 @@ class SolverCuda final : public Solver {
     for (auto e : ev) cudaEventDestroy(e);
   }
 
-  // Mean time (us) of the gather kernel over `reps` launches at the current state (cell list
-  // of the last half step) and its interactions.
+  // Mean time (us) of the gather kernel over `reps` launches at the current state (a cell list
+  // of the current positions) and its interactions.
   double time_force_kernel(int reps, double& pairs_per_launch, int mode) {
     reset_control(0, -1.0);
     check(cudaMemcpyAsync(ctl_.ptr, ctl_h_, sizeof(Control), cudaMemcpyHostToDevice, stream_), "ctl");
@@ -2035,14 +2032,14 @@ class SolverCuda final : public Solver {
     predictor_kernel<<<g256, 256, 0, s>>>(n_, S, C, tmp_.id.ptr, tmp_.type.ptr, tmp_.gx.ptr,
                                           tmp_.gz.ptr, stat_.id.ptr, stat_.type.ptr, stat_.gx.ptr,
                                           stat_.gz.ptr, ax_.ptr, az_.ptr, drho_.ptr, p_.ptr,
-                                          c_.ptr, grid_, ncells_, keys_.ptr, ph_, ctl);
+                                          c_.ptr, ph_, ctl);
     mark("predictor");
-    // ---- corrector: cell list rebuilt at the half step (the arrays stay in place)
-    sort(order2_.ptr, s);
-    cell_start_kernel<<<g256, 256, 0, s>>>(n_, ncells_, skeys_.ptr, start2_.ptr, ctl);
-    mark("cell list 2");
+    // ---- corrector: the cell list of t^n again (one neighbour list per step; the predictor
+    // wrote the half-step state into the same sorted slots). docs/engine.md "Step structure":
+    // a pair it can miss comes within 2h from beyond the stencil during the half step, at a
+    // kernel weight of at most 5 (delta/h)^4 of the peak (1e-11).
     const ParticleView P2 = cur_view();
-    const CellGridView G2 = grid(start2_.ptr, order2_.ptr);
+    const CellGridView G2 = G1;
     if (obc_) {  // imposed at t + dt/2, also the state at t^n of the buffer (CPU: corrector = true)
       launch_impose(P2, G2, st_mid_.ptr, cur_.vx.ptr, cur_.vz.ptr, cur_.rho_dev.ptr, saved_.vx.ptr,
                     saved_.vz.ptr, saved_.rho_dev.ptr, s, ghost);
