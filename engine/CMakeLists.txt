@@ -93,6 +93,7 @@ find_package(GTest REQUIRED)
 set(WCF_TEST_SOURCES
   tests/test_kernel.cpp
   tests/test_cell_list.cpp
+  tests/test_cell_reach.cpp
   tests/test_eos.cpp
   tests/test_timestep.cpp
   tests/test_mdbc.cpp

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "neighbour/cell_list.h"
@@ -24,9 +26,10 @@ std::vector<std::vector<std::uint32_t>> brute_force(const std::vector<double>& x
 }
 
 void expect_matches_brute_force(const std::vector<double>& x, const std::vector<double>& z,
-                                double h, double xmin, double xmax, double zmin, double zmax) {
+                                double h, double xmin, double xmax, double zmin, double zmax,
+                                int reach = 1) {
   CellList cl;
-  cl.configure(xmin, xmax, zmin, zmax, 2.0 * h * (1.0 + 1e-6));
+  cl.configure_support(xmin, xmax, zmin, zmax, 2.0 * h, reach);
   cl.build(x.data(), z.data(), x.size());
   const auto ref = brute_force(x, z, 2.0 * h);
   const CellGridView v = cl.view();
@@ -59,7 +62,16 @@ TEST(CellList, RandomParticlesMatchBruteForce) {
     x.push_back(ux(rng));
     z.push_back(uz(rng));
   }
-  expect_matches_brute_force(x, z, h, -0.3, 1.7, -0.2, 0.6);
+  for (int reach = 1; reach <= kMaxCellReach; ++reach) {
+    SCOPED_TRACE("cell reach " + std::to_string(reach));
+    expect_matches_brute_force(x, z, h, -0.3, 1.7, -0.2, 0.6, reach);
+  }
+}
+
+TEST(CellList, ReachOutsideOneToFourIsRefused) {
+  CellList cl;
+  EXPECT_THROW(cl.configure_support(0, 1, 0, 1, 0.1, 0), std::invalid_argument);
+  EXPECT_THROW(cl.configure_support(0, 1, 0, 1, 0.1, kMaxCellReach + 1), std::invalid_argument);
 }
 
 TEST(CellList, ParticlesExactlyOnCellEdgesAndCorners) {
@@ -83,7 +95,10 @@ TEST(CellList, ParticlesExactlyOnCellEdgesAndCorners) {
   z.push_back(zmin + 0.7 * h);
   x.push_back(xmin + 12 * cs + 0.4 * h);
   z.push_back(zmin + 6 * cs + 0.9 * h);
-  expect_matches_brute_force(x, z, h, xmin, xmin + 12 * cs, zmin, zmin + 6 * cs);
+  for (int reach = 1; reach <= kMaxCellReach; ++reach) {
+    SCOPED_TRACE("cell reach " + std::to_string(reach));
+    expect_matches_brute_force(x, z, h, xmin, xmin + 12 * cs, zmin, zmin + 6 * cs, reach);
+  }
 }
 
 TEST(CellList, StableCountingSortKeepsOrderWithinCells) {
@@ -110,7 +125,7 @@ struct StaleListMisses {
   double max_missed_w = 0;  // of W(0)
 };
 
-StaleListMisses stale_list_misses(double delta_over_h, unsigned seed) {
+StaleListMisses stale_list_misses(double delta_over_h, unsigned seed, int reach = 1) {
   const double h = 0.05;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(0.0, 2.0), uz(0.0, 0.8), ud(-1.0, 1.0);
@@ -120,7 +135,7 @@ StaleListMisses stale_list_misses(double delta_over_h, unsigned seed) {
     z.push_back(uz(rng));
   }
   CellList cl;
-  cl.configure(-0.2, 2.2, -0.2, 1.0, 2.0 * h * (1.0 + 1e-6));
+  cl.configure_support(-0.2, 2.2, -0.2, 1.0, 2.0 * h, reach);
   cl.build(x.data(), z.data(), x.size());
   // reordered by cell as between steps (manage_particles), then the list of t^n
   std::vector<double> xs(x.size()), zs(z.size());
@@ -162,10 +177,12 @@ StaleListMisses stale_list_misses(double delta_over_h, unsigned seed) {
 
 TEST(CellList, ListOfTnMissesOnlyNegligiblePairsAtTheHalfStep) {
   const double d = 1e-3;
-  const StaleListMisses m = stale_list_misses(d, 777);
-  EXPECT_GT(m.pairs, 50000u);
-  EXPECT_LE(m.max_missed_w, 5.0 * d * d * d * d) << m.missed << " pairs missed";
-  EXPECT_LT(double(m.missed), 1e-3 * double(m.pairs));
+  for (int reach : {1, kCpuDefaultCellReach}) {
+    const StaleListMisses m = stale_list_misses(d, 777, reach);
+    EXPECT_GT(m.pairs, 50000u);
+    EXPECT_LE(m.max_missed_w, 5.0 * d * d * d * d) << m.missed << " pairs missed, reach " << reach;
+    EXPECT_LT(double(m.missed), 1e-3 * double(m.pairs));
+  }
   // far larger moves than a half step: the stale list misses pairs of real weight
   const StaleListMisses big = stale_list_misses(0.3, 777);
   EXPECT_GT(big.missed, 0u);

@@ -15,9 +15,13 @@ using namespace wcf;
 
 TEST(Cuda, ForceEvaluationMatchesCpu) {
   if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
+  // cell reach 0: each backend's default (CPU 4, CUDA 1); 4 on both: the GPU's wide stencil
+  // (plain gather, 9-row candidate ranges of the ghost-node gathers)
+  for (int reach : {0, 4})
   for (BoundaryKind bc : {BoundaryKind::mdbc, BoundaryKind::dbc}) {
     test::TankGeometry g;
-    const RunConfig c = test::tank_config(g, EosKind::tait, bc);
+    RunConfig c = test::tank_config(g, EosKind::tait, bc);
+    c.cell_reach = reach;
     ParticleSet ps = test::still_water_tank(c, g);
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> u(-0.1f, 0.1f);
@@ -50,8 +54,9 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
     // docs/data/gpu-h100/gpu-check-2026-12-14-rhodev): 2.2e-5 and 2.6e-5 of max |a|, boundary
     // density within 4.8e-6 kg/m^3. Bounds: 2e-4 of max |a| and 1e-4 kg/m^3, ~10x and ~20x those.
     EXPECT_LT(max_err, 2e-4 * scale);
-    std::printf("[cuda] bc %d: pairs %llu, max |a| error %.3g of %.3g, max |rho| difference %.3g kg/m^3\n",
-                int(bc), static_cast<unsigned long long>(cpu.pairs), max_err, scale, max_drho);
+    std::printf("[cuda] cell reach %d, bc %d: pairs %llu, max |a| error %.3g of %.3g, max |rho| "
+                "difference %.3g kg/m^3\n", reach, int(bc), static_cast<unsigned long long>(cpu.pairs),
+                max_err, scale, max_drho);
   }
 }
 

@@ -1,5 +1,6 @@
 // End-to-end: case directory -> wcf-engine -> out/ (snapshots, run.log, log.csv), exit codes.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -180,4 +181,17 @@ TEST(RunCase, ExecutableHelpAndMaxSteps) {
   const auto csv = lines_of(dir / "out" / "log.csv");
   ASSERT_EQ(csv.size(), 3u);  // header, t = 0, after 5 steps
   EXPECT_NE(csv.back().find(",5,"), std::string::npos) << csv.back();
+  // --cell-reach: 1..4 accepted and named in run.log; anything else is bad input (exit 2)
+  const std::string reach4 = std::string(WCF_ENGINE_EXE) + " " + dir.string() +
+                             " --threads 1 --max-steps 5 --cell-reach 4 > /dev/null";
+  EXPECT_EQ(std::system(reach4.c_str()), 0);
+  const auto log = lines_of(dir / "out" / "run.log");
+  ASSERT_FALSE(log.empty());
+  EXPECT_NE(log.front().find("cell reach 4"), std::string::npos) << log.front();
+  for (const char* bad : {"5", "-1", "two"}) {
+    const std::string cmd_bad = std::string(WCF_ENGINE_EXE) + " " + dir.string() + " --cell-reach " +
+                                bad + " 2> /dev/null";
+    const int st = std::system(cmd_bad.c_str());
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2) << bad;
+  }
 }

@@ -1,5 +1,5 @@
-// wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--max-steps N] [--restart]
-//            [--progress S] [--no-fsync]
+// wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--cell-reach R] [--max-steps N]
+//            [--restart] [--progress S] [--no-fsync]
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -7,12 +7,13 @@
 #include <string>
 
 #include "app/simulation.h"
+#include "neighbour/cell_list.h"
 
 namespace {
 
 const char* kUsage =
-    "usage: wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--max-steps N] [--restart]\n"
-    "                  [--progress S] [--no-fsync]\n"
+    "usage: wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--cell-reach R]\n"
+    "                  [--max-steps N] [--restart] [--progress S] [--no-fsync]\n"
     "\n"
     "Weakly compressible SPH engine of the wave-current flume. Reads CASE_DIR/run.conf and\n"
     "the particle file it names (docs/formats.md), writes CASE_DIR/out/: snap_NNNNN.bin at\n"
@@ -24,6 +25,9 @@ const char* kUsage =
     "                      open inlet/outlet buffers, absorption and damping included;\n"
     "                      checkpoints and --restart as on the CPU\n"
     "  --threads N         OpenMP threads (overrides run.conf 'threads'; 0 = all cores)\n"
+    "  --cell-reach R      neighbour-search cells of side 2h/R, R = 1..4 (0, the default: the\n"
+    "                      backend's fastest measured, cpu 4, cuda 1). Changes the order of\n"
+    "                      the sums only (round-off); --restart is bit-identical with the same R\n"
     "  --max-steps N       stop when the step counter reaches N (benchmarks; counted from t = 0\n"
     "                      across restarts)\n"
     "  --restart           continue from CASE_DIR/out/checkpoint.bin (same case: run.conf and the\n"
@@ -75,6 +79,15 @@ int main(int argc, char** argv) {
         return wcf::kExitBadInput;
       }
       opt.threads = static_cast<int>(v);
+    } else if (a == "--cell-reach") {
+      long long v;
+      const char* s = value("--cell-reach");
+      if (!parse_int(s, v) || v < 0 || v > wcf::kMaxCellReach) {
+        std::cerr << "wcf-engine: error: --cell-reach: expected an integer from 0 to "
+                  << wcf::kMaxCellReach << ", got '" << s << "'\n";
+        return wcf::kExitBadInput;
+      }
+      opt.cell_reach = static_cast<int>(v);
     } else if (a == "--max-steps") {
       long long v;
       const char* s = value("--max-steps");

@@ -1,4 +1,5 @@
 #include "app/simulation.h"
+#include "neighbour/cell_list.h"
 
 #include <algorithm>
 #include <chrono>
@@ -178,6 +179,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   try {
     if (!fs::is_directory(dir)) throw InputError(case_dir + ": not a directory");
     cfg = read_run_config((dir / "run.conf").string());
+    cfg.cell_reach = opt.cell_reach;
     ps = load_particles(cfg, (dir / cfg.particles_file).string());
     obc = read_open_boundary_inputs(cfg, case_dir);
     if (!cfg.probes_file.empty()) probes = read_probes((dir / cfg.probes_file).string());
@@ -288,10 +290,12 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     const auto c = solver->particles().count_by_type();
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "wcf-engine: case '%s', backend %s, %d threads; %zu particles (fluid %zu, "
-                  "boundary %zu, inlet %zu, outlet %zu); eos %s, density diffusion %s, boundary "
-                  "%s; h = %g m, c0 = %g m/s, cfl = %g, t_end = %g s, dt_out = %g s",
+                  "wcf-engine: case '%s', backend %s, %d threads, cell reach %d; %zu particles "
+                  "(fluid %zu, boundary %zu, inlet %zu, outlet %zu); eos %s, density diffusion "
+                  "%s, boundary %s; h = %g m, c0 = %g m/s, cfl = %g, t_end = %g s, dt_out = %g s",
                   cfg.case_name.c_str(), solver->name().c_str(), used_threads,
+                  cell_reach_or(cfg.cell_reach, solver->name() == "cuda" ? kCudaDefaultCellReach
+                                                                         : kCpuDefaultCellReach),
                   solver->particles().size(), c[0], c[1], c[2], c[3], name_of(cfg.eos),
                   name_of(cfg.density_diffusion), name_of(cfg.boundary), cfg.h, cfg.c0, cfg.cfl,
                   cfg.t_end, cfg.dt_out);

@@ -23,6 +23,7 @@ enum ExitCode : int {
 struct RunOptions {
   std::string backend = "cpu";  // cpu | cuda
   int threads = -1;             // -1: from run.conf (0 = all cores)
+  int cell_reach = 0;           // cells of side 2h / cell_reach (0: the backend's default)
   long long max_steps = -1;     // -1: run to t_end (the step counter of the whole run)
   bool restart = false;         // continue from CASE_DIR/out/checkpoint.bin
   double progress_s = 30;       // wall seconds between progress lines (<= 0: none)

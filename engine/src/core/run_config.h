@@ -43,6 +43,9 @@ struct RunConfig {
   double dt_out = 0;
   std::vector<std::string> output_fields;
   int threads = 0;
+  // Not in run.conf: wcf-engine --cell-reach (0: the backend's default, neighbour/cell_list.h).
+  // Cells of side 2h / cell_reach; changes the summation order only (round-off).
+  int cell_reach = 0;
 
   // Open boundaries and damping (formats.md section 2.1).
   bool open_boundaries = false;

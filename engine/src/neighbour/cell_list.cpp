@@ -7,9 +7,14 @@
 
 namespace wcf {
 
-void CellList::configure(double xmin, double xmax, double zmin, double zmax, double cell_size) {
+void CellList::configure(double xmin, double xmax, double zmin, double zmax, double cell_size,
+                         int reach) {
   if (!(cell_size > 0) || !(xmax > xmin) || !(zmax > zmin))
     throw std::invalid_argument("CellList::configure: empty box or non-positive cell size");
+  if (reach < 1 || reach > kMaxCellReach)
+    throw std::invalid_argument("CellList::configure: cell reach " + std::to_string(reach) +
+                                " (expected 1 to " + std::to_string(kMaxCellReach) + ")");
+  reach_ = reach;
   xmin_ = xmin;
   zmin_ = zmin;
   cell_ = cell_size;
@@ -25,6 +30,11 @@ void CellList::configure(double xmin, double xmax, double zmin, double zmax, dou
   fill_.assign(start_.size(), 0);
 }
 
+void CellList::configure_support(double xmin, double xmax, double zmin, double zmax, double two_h,
+                                 int reach) {
+  configure(xmin, xmax, zmin, zmax, two_h * (1.0 + 1e-6) / reach, reach);
+}
+
 CellGridView CellList::view() const {
   CellGridView v;
   v.xmin = xmin_;
@@ -32,6 +42,7 @@ CellGridView CellList::view() const {
   v.inv_cell = inv_cell_;
   v.ncx = ncx_;
   v.ncz = ncz_;
+  v.reach = reach_;
   v.cell_start = start_.data();
   v.order = order_.data();
   return v;

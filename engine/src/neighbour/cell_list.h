@@ -1,8 +1,11 @@
 // Cell-linked list neighbour search. The domain box is divided into square cells of side
-// >= 2h (the kernel support); particles are binned by a stable counting sort on the cell
-// index c = cz * ncx + cx. A particle's neighbours within 2h lie in its own and the 8
-// surrounding cells; since cells of one row are contiguous in the sorted order, the gather
-// visits three contiguous ranges (rows cz-1, cz, cz+1; columns cx-1..cx+1).
+// >= 2h / reach (2h the kernel support, reach = 1, 2, 3 or 4); particles are binned by a stable
+// counting sort on the cell index c = cz * ncx + cx. A particle's neighbours within 2h lie in
+// the (2 reach + 1)^2 cells around its own; since cells of one row are contiguous in the sorted
+// order, the gather visits 2 reach + 1 contiguous ranges (rows cz - reach .. cz + reach, columns
+// cx - reach .. cx + reach). reach 1 is the classic 3 x 3 stencil of 2h cells; finer cells visit
+// fewer candidates per neighbour (area (2 reach + 1)^2 (2h / reach)^2 against the support's
+// pi (2h)^2: 2.9x at reach 1, 1.6x at reach 4; docs/engine.md "Neighbour search").
 // Particles (or ghost nodes) outside the box are clamped to the border cells, which is exact
 // for points less than one cell outside (farther ones are caught by the guards).
 #pragma once
@@ -15,11 +18,21 @@
 
 namespace wcf {
 
+constexpr int kMaxCellReach = 4;  // the CUDA gathers hold 2 kMaxCellReach + 1 row ranges
+// The backends' defaults (wcf-engine --cell-reach 0), measured (docs/performance.md "Finer
+// cells"): the CPU step is 28 % faster at reach 4 than at 1 (test 12, 1 and 2 threads).
+constexpr int kCpuDefaultCellReach = 4;
+constexpr int kCudaDefaultCellReach = 1;
+inline int cell_reach_or(int requested, int backend_default) {
+  return requested > 0 ? requested : backend_default;
+}
+
 // Plain view usable on host and device.
 struct CellGridView {
   double xmin = 0, zmin = 0;
   double inv_cell = 1;
   int ncx = 1, ncz = 1;
+  int reach = 1;                              // stencil half-width in cells
   const std::uint32_t* cell_start = nullptr;  // ncx*ncz + 1 entries
   const std::uint32_t* order = nullptr;       // sorted slot -> particle index
 
@@ -39,16 +52,24 @@ struct CellGridView {
     return cz * ncx + cx;
   }
 
-  // Calls f(b) for every particle b in the 3x3 cells around (x, z) (candidates: the caller
-  // tests the distance and excludes itself).
+  // The stencil's columns [x0, x1] and rows [z0, z1] around cell (cx, cz), clamped to the grid.
+  WCF_HD void stencil_columns(int cx, int& x0, int& x1) const {
+    x0 = cx > reach ? cx - reach : 0;
+    x1 = cx < ncx - 1 - reach ? cx + reach : ncx - 1;
+  }
+  WCF_HD void stencil_rows(int cz, int& z0, int& z1) const {
+    z0 = cz > reach ? cz - reach : 0;
+    z1 = cz < ncz - 1 - reach ? cz + reach : ncz - 1;
+  }
+
+  // Calls f(b) for every particle b in the stencil's cells around (x, z) (candidates: the
+  // caller tests the distance and excludes itself), row by row.
   template <class F>
   WCF_HD void for_each_candidate(double x, double z, F&& f) const {
-    int cx, cz;
+    int cx, cz, x0, x1, z0, z1;
     cell_of(x, z, cx, cz);
-    const int x0 = cx > 0 ? cx - 1 : 0;
-    const int x1 = cx < ncx - 1 ? cx + 1 : ncx - 1;
-    const int z0 = cz > 0 ? cz - 1 : 0;
-    const int z1 = cz < ncz - 1 ? cz + 1 : ncz - 1;
+    stencil_columns(cx, x0, x1);
+    stencil_rows(cz, z0, z1);
     for (int row = z0; row <= z1; ++row) {
       const std::uint32_t begin = cell_start[row * ncx + x0];
       const std::uint32_t end = cell_start[row * ncx + x1 + 1];
@@ -59,9 +80,12 @@ struct CellGridView {
 
 class CellList {
  public:
-  // Cells of side cell_size (the solver uses 2h (1 + 1e-6): the margin makes the 3x3
-  // stencil robust to rounding of (x - xmin)/cell) over [xmin, xmax] x [zmin, zmax].
-  void configure(double xmin, double xmax, double zmin, double zmax, double cell_size);
+  // Cells of side cell_size over [xmin, xmax] x [zmin, zmax], a stencil of reach cells each
+  // side: exact for neighbours within reach * cell_size.
+  void configure(double xmin, double xmax, double zmin, double zmax, double cell_size, int reach = 1);
+  // The solvers' grid: cells of side two_h (1 + 1e-6) / reach (the margin makes the stencil
+  // robust to rounding of (x - xmin) / cell), reach in 1..kMaxCellReach.
+  void configure_support(double xmin, double xmax, double zmin, double zmax, double two_h, int reach);
 
   // Bin n particles (counting sort, stable: equal cells keep their index order).
   void build(const double* x, const double* z, std::size_t n);
@@ -75,12 +99,13 @@ class CellList {
   int ncx() const { return ncx_; }
   int ncz() const { return ncz_; }
   double cell_size() const { return cell_; }
+  int reach() const { return reach_; }
   double xmin() const { return xmin_; }
   double zmin() const { return zmin_; }
 
  private:
   double xmin_ = 0, zmin_ = 0, cell_ = 1, inv_cell_ = 1;
-  int ncx_ = 1, ncz_ = 1;
+  int ncx_ = 1, ncz_ = 1, reach_ = 1;
   std::vector<std::uint32_t> cell_of_;  // per particle
   std::vector<std::uint32_t> start_;    // per cell, +1
   std::vector<std::uint32_t> fill_;     // scratch

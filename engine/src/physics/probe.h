@@ -157,8 +157,8 @@ WCF_HD inline bool probe_column_extent_rows(const ProbeCloud& c, double x, doubl
   const CellGridView& g = c.grid;
   int cx, cz;
   g.cell_of(x, g.zmin, cx, cz);
-  const int x0 = cx > 0 ? cx - 1 : 0;
-  const int x1 = cx < g.ncx - 1 ? cx + 1 : g.ncx - 1;
+  int x0, x1;
+  g.stencil_columns(cx, x0, x1);
   bool any = false;
   for (int row = row0 < 0 ? 0 : row0; row < row1 && row < g.ncz; ++row) {
     const std::uint32_t begin = g.cell_start[row * g.ncx + x0];

@@ -53,11 +53,12 @@ class SolverCpu final : public Solver {
         ps_.vz[i] = 0.f;
       }
     }
-    // Cell side 2h (1 + 1e-6): the tiny margin keeps the 3x3 stencil exact under rounding.
-    cells_.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                     2.0 * cfg.h * (1.0 + 1e-6));
-    probe_cells_.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                           2.0 * cfg.h * (1.0 + 1e-6));
+    // Cell side 2h (1 + 1e-6) / reach: the tiny margin keeps the stencil exact under rounding.
+    const int reach = cell_reach_or(cfg.cell_reach, kCpuDefaultCellReach);
+    cells_.configure_support(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
+                             2.0 * cfg.h, reach);
+    probe_cells_.configure_support(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin,
+                                   cfg.domain_zmax, 2.0 * cfg.h, reach);
     lim_ = guard_limits(cfg);
     obc_ = kHaveOpenBoundaries && cfg.open_boundaries;
     if (obc_on()) setup_open_boundaries();

@@ -380,30 +380,28 @@ constexpr int kGhostPB = 8;     // listed particles per block of the split kerne
 constexpr int kGhostCap = 192;  // candidate terms per particle held in shared memory
 
 // The candidate sequence of for_each_candidate (neighbour/cell_list.h) around (x, z): up to
-// three row ranges [begin[r], end[r]) of sorted slots (empty where the row is off the grid);
-// the same clamping as for_each_candidate.
+// 2 reach + 1 row ranges [begin[r], begin[r] + len[r]) of sorted slots (empty where the row is
+// off the grid); the same clamping as for_each_candidate.
+constexpr int kMaxRows = 2 * kMaxCellReach + 1;
 struct CandidateRows {
-  std::uint32_t begin[3], len[3];
+  std::uint32_t begin[kMaxRows], len[kMaxRows];
   std::uint32_t total;
   // slot index of position pos < total
   __device__ std::uint32_t at(std::uint32_t pos) const {
-    if (pos < len[0]) return begin[0] + pos;
-    pos -= len[0];
-    if (pos < len[1]) return begin[1] + pos;
-    return begin[2] + (pos - len[1]);
+    int r = 0;
+    while (pos >= len[r]) pos -= len[r++];
+    return begin[r] + pos;
   }
 };
 
 __device__ inline CandidateRows candidate_rows(const CellGridView& G, double x, double z) {
-  int cx, cz;
+  int cx, cz, x0, x1, z0, z1;
   G.cell_of(x, z, cx, cz);
-  const int x0 = cx > 0 ? cx - 1 : 0;
-  const int x1 = cx < G.ncx - 1 ? cx + 1 : G.ncx - 1;
-  const int z0 = cz > 0 ? cz - 1 : 0;
-  const int z1 = cz < G.ncz - 1 ? cz + 1 : G.ncz - 1;
+  G.stencil_columns(cx, x0, x1);
+  G.stencil_rows(cz, z0, z1);
   CandidateRows c;
   c.total = 0;
-  for (int r = 0; r < 3; ++r) {
+  for (int r = 0; r < kMaxRows; ++r) {
     const int row = z0 + r;
     c.begin[r] = 0;
     c.len[r] = 0;
@@ -554,7 +552,9 @@ __global__ void __launch_bounds__(128) interaction_kernel(std::uint32_t n, Parti
 // (ncz = 1, cell_start moved to that row), with the very same interact_fluid /
 // interact_boundary_dbc (gravity left out of the partial sums and added once). The three
 // partial sums are added in shared memory. Three times the threads of the plain gather: for
-// sizes that do not fill the GPU with one thread per particle.
+// sizes that do not fill the GPU with one thread per particle. Cell reach 1 only (a loop over
+// the rows of a wider stencil spilled registers under the 56-register bound); with finer cells
+// the plain gather runs.
 __device__ inline CellGridView one_row(const CellGridView& G, int row) {
   CellGridView g = G;
   g.ncz = 1;
@@ -1309,8 +1309,8 @@ class SolverCuda final : public Solver {
       if (ps_.type[i] == kBoundary) ps_.vx[i] = ps_.vz[i] = 0.f;  // fixed boundary: v = 0
 
     CellList cells;
-    cells.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                    2.0 * cfg.h * (1.0 + 1e-6));
+    cells.configure_support(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
+                            2.0 * cfg.h, cell_reach_or(cfg.cell_reach, kCudaDefaultCellReach));
     grid_ = cells.view();
     ncells_ = static_cast<std::uint32_t>(cells.ncx()) * static_cast<std::uint32_t>(cells.ncz());
     obc_ = kHaveOpenBoundaries && cfg.open_boundaries;
@@ -1342,6 +1342,7 @@ class SolverCuda final : public Solver {
     n_ = obc_ ? static_cast<std::uint32_t>(all.size()) : n_act;
     gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
+    if (grid_.reach != 1) gather_ = 1;  // the row split covers the 3-row stencil only
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
     lim_ = guard_limits(cfg);
 
@@ -1909,7 +1910,7 @@ class SolverCuda final : public Solver {
 
   // The gather of one force evaluation, in the selected layout (1 or 3 threads per particle).
   void launch_gather(const ParticleView& P, const CellGridView& G, cudaStream_t s, int mode) {
-    if (mode == 3)
+    if (mode == 3 && G.reach == 1)  // (the row split covers the 3-row stencil only)
       interaction_split_kernel<Phys, kSplitPB><<<grid_of(n_, kSplitPB), 3 * kSplitPB, 0, s>>>(
           n_, P, G, ph_, ax_.ptr, az_.ptr, drho_.ptr, obc_, ctl_.ptr);
     else
