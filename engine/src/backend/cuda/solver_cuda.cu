@@ -386,11 +386,14 @@ constexpr int kMaxRows = 2 * kMaxCellReach + 1;
 struct CandidateRows {
   std::uint32_t begin[kMaxRows], len[kMaxRows];
   std::uint32_t total;
-  // slot index of position pos < total
+  // slot index of position pos < total (unrolled: constant indices keep the ranges in registers)
   __device__ std::uint32_t at(std::uint32_t pos) const {
-    int r = 0;
-    while (pos >= len[r]) pos -= len[r++];
-    return begin[r] + pos;
+#pragma unroll
+    for (int r = 0; r < kMaxRows - 1; ++r) {
+      if (pos < len[r]) return begin[r] + pos;
+      pos -= len[r];
+    }
+    return begin[kMaxRows - 1] + pos;
   }
 };
 
@@ -401,6 +404,7 @@ __device__ inline CandidateRows candidate_rows(const CellGridView& G, double x, 
   G.stencil_rows(cz, z0, z1);
   CandidateRows c;
   c.total = 0;
+#pragma unroll
   for (int r = 0; r < kMaxRows; ++r) {
     const int row = z0 + r;
     c.begin[r] = 0;
