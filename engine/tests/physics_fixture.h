@@ -21,8 +21,8 @@ struct PhysicsFixture {
 
   PhysicsFixture(const RunConfig& cfg, const Phys& physics, ParticleSet particles)
       : ph(physics), ps(std::move(particles)) {
-    cells.configure(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
-                    2.0 * cfg.h * (1.0 + 1e-6));
+    cells.configure_support(cfg.domain_xmin, cfg.domain_xmax, cfg.domain_zmin, cfg.domain_zmax,
+                            2.0 * cfg.h, 1);
     refresh();
   }
   void refresh() {

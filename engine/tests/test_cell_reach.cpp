@@ -4,15 +4,15 @@
 // search"). Checked on the CPU backend for R = 2, 3, 4 against R = 1 on a still tank stirred
 // with random velocities of up to 0.3 m/s (0.14 sqrt(g d)): one force evaluation (the same pair
 // count, forces within 2e-4 of the largest: float sums of large pressure terms that cancel,
-// reordered) and 100 steps (time within 1e-6, positions within 1e-6 dp, velocities within
-// 1e-5 m/s). A missing pair would show at once in the pair count and at 1e-2 of the forces.
+// reordered; measured 2.6e-5) and 100 steps (time within 1e-6, measured 1e-8; positions within
+// 1e-6 dp, measured 5e-9 m = 2.5e-7 dp; velocities within 1e-5 m/s, measured 3e-7). A missing
+// pair would show at once in the pair count and at 1e-2 of the forces.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <random>
 
 #include "backend/cpu/solver_cpu.h"
 #include "test_util.h"
@@ -20,18 +20,6 @@
 using namespace wcf;
 
 namespace {
-
-ParticleSet stirred_tank(const RunConfig& c, const test::TankGeometry& g) {
-  ParticleSet ps = test::still_water_tank(c, g);
-  std::mt19937 rng(2024);
-  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.type[i] == kFluid) {
-      ps.vx[i] = u(rng);
-      ps.vz[i] = u(rng);
-    }
-  return ps;
-}
 
 RunConfig config_with_reach(int reach) {
   test::TankGeometry g;
@@ -54,14 +42,14 @@ TEST(CellReach, FinerCellsFindTheSamePairsAndForces) {
   InteractionFields ref;
   {
     const RunConfig c = config_with_reach(1);
-    auto s = make_cpu_solver(c, stirred_tank(c, g));
+    auto s = make_cpu_solver(c, test::stirred_tank(c, g, 2024, 0.3f));
     s->evaluate_forces(ref);
   }
   // the reference order: by id (the solvers reorder by cell, and the cells differ)
   ASSERT_GT(ref.pairs, 100000u);
   for (int reach : {2, 3, 4}) {
     const RunConfig c = config_with_reach(reach);
-    auto s = make_cpu_solver(c, stirred_tank(c, g));
+    auto s = make_cpu_solver(c, test::stirred_tank(c, g, 2024, 0.3f));
     InteractionFields f;
     s->evaluate_forces(f);
     EXPECT_EQ(f.pairs, ref.pairs) << "reach " << reach;
@@ -83,7 +71,7 @@ TEST(CellReach, HundredStepsAgreeToRoundOff) {
   test::TankGeometry g;
   auto run = [&](int reach) {
     const RunConfig c = config_with_reach(reach);
-    auto s = make_cpu_solver(c, stirred_tank(c, g));
+    auto s = make_cpu_solver(c, test::stirred_tank(c, g, 2024, 0.3f));
     for (int k = 0; k < 100; ++k) {
       const StepReport r = s->step(1.0);
       EXPECT_FALSE(r.failed) << r.instability.describe();

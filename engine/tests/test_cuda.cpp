@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <map>
-#include <random>
 
 #include "backend/cpu/solver_cpu.h"
 #include "backend/cuda/solver_cuda.h"
@@ -22,14 +21,7 @@ TEST(Cuda, ForceEvaluationMatchesCpu) {
     test::TankGeometry g;
     RunConfig c = test::tank_config(g, EosKind::tait, bc);
     c.cell_reach = reach;
-    ParticleSet ps = test::still_water_tank(c, g);
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<float> u(-0.1f, 0.1f);
-    for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.type[i] == kFluid) {
-        ps.vx[i] = u(rng);
-        ps.vz[i] = u(rng);
-      }
+    const ParticleSet ps = test::stirred_tank(c, g, 1);
     const InteractionFields gpu = cuda::evaluate_forces(c, ps);
     auto cpu_solver = make_cpu_solver(c, ps);
     InteractionFields cpu;

@@ -9,7 +9,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <random>
 #include <sstream>
 
 #include "app/simulation.h"
@@ -57,17 +56,6 @@ FieldDiff compare(const ParticleSet& a, const ParticleSet& b) {
 }
 
 // The test tank with random fluid velocities (+-0.1 m/s), so that every term acts.
-ParticleSet stirred_tank(const RunConfig& c, const test::TankGeometry& g, unsigned seed) {
-  ParticleSet ps = test::still_water_tank(c, g);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-0.1f, 0.1f);
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.type[i] == kFluid) {
-      ps.vx[i] = u(rng);
-      ps.vz[i] = u(rng);
-    }
-  return ps;
-}
 
 }  // namespace
 
@@ -96,7 +84,7 @@ TEST(CudaLoop, ParityWithCpu) {
   for (const Combo& k : combos) {
     test::TankGeometry g;
     const RunConfig c = test::tank_config(g, k.eos, k.bc, k.ddt);
-    const ParticleSet init = stirred_tank(c, g, 7);
+    const ParticleSet init = test::stirred_tank(c, g, 7);
     auto cpu = make_cpu_solver(c, init);
     cuda::CudaOptions opt;
     opt.gather = k.gather;
@@ -140,7 +128,7 @@ TEST(CudaLoop, LookaheadEqualsOneStepMode) {
   RunConfig c = test::tank_config(g, EosKind::morris, BoundaryKind::mdbc);
   c.t_end = 0.02;
   c.dt_out = 0.005;
-  const ParticleSet init = stirred_tank(c, g, 3);
+  const ParticleSet init = test::stirred_tank(c, g, 3);
   cuda::CudaOptions look;
   look.lookahead = true;
   auto a = cuda::make_cuda_solver(c, init, look);

@@ -378,8 +378,7 @@ std::vector<ProbeSpec> flume_probes() {
 std::vector<double> host_probes(const RunConfig& c, const ParticleSet& ps,
                                 const std::vector<ProbeSpec>& probes) {
   CellList cells;
-  cells.configure(c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax,
-                  2.0 * c.h * (1.0 + 1e-6));
+  cells.configure_support(c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax, 2.0 * c.h, 1);
   cells.build(ps.x.data(), ps.z.data(), ps.size());
   const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, c.rho0, cells.view());
   const WendlandKernel2D k = WendlandKernel2D::make(c.h);

@@ -89,8 +89,8 @@ TEST(ProbeBlocks, PiecesEqualProbeSurface) {
     ps.x[i] += 0.1 * c.dp * std::cos(53.0 * i);
   }
   CellList cells;
-  cells.configure(c.domain_xmin, c.domain_xmax + 0.5, c.domain_zmin, c.domain_zmax,
-                  2.0 * c.h * (1.0 + 1e-6));
+  cells.configure_support(c.domain_xmin, c.domain_xmax + 0.5, c.domain_zmin, c.domain_zmax,
+                          2.0 * c.h, 1);
   cells.build(ps.x.data(), ps.z.data(), ps.size());
   const ProbeCloud pc = probe_cloud(ps, c.mass_fluid, c.rho0, cells.view());
   const WendlandKernel2D k = WendlandKernel2D::make(c.h);

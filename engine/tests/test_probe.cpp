@@ -56,7 +56,7 @@ Cloud lattice(double jitter, bool with_bed, Vel vel) {
     for (int k = 0; k < 5; ++k)
       for (int i = 0; i < nx; ++i)
         c.ps.push_back(id++, kBoundary, (i + 0.5) * c.dp, -(k + 0.5) * c.dp, 99.f, -99.f, 0.f);
-  c.cells.configure(-0.2, c.L + 0.2, -0.2, c.d + 0.5, 2.0 * c.h * (1.0 + 1e-6));
+  c.cells.configure_support(-0.2, c.L + 0.2, -0.2, c.d + 0.5, 2.0 * c.h, 1);
   return c;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "core/particles.h"
@@ -92,6 +93,21 @@ inline ParticleSet still_water_tank(const RunConfig& c, const TankGeometry& g) {
     for (int j = 0; j < nwall; ++j) {
       add_boundary(-(k + 0.5) * g.dp, (j + 0.5) * g.dp);
       add_boundary(g.length + (k + 0.5) * g.dp, (j + 0.5) * g.dp);
+    }
+  return ps;
+}
+
+// The still tank with random fluid velocities, uniform in [-amplitude, amplitude] per component
+// (boundary particles stay at rest): a state with motion in every pair term.
+inline ParticleSet stirred_tank(const RunConfig& c, const TankGeometry& g, unsigned seed,
+                                float amplitude = 0.1f) {
+  ParticleSet ps = still_water_tank(c, g);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-amplitude, amplitude);
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.type[i] == kFluid) {
+      ps.vx[i] = u(rng);
+      ps.vz[i] = u(rng);
     }
   return ps;
 }
