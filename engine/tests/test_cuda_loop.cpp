@@ -73,17 +73,22 @@ TEST(CudaLoop, ParityWithCpu) {
     EosKind eos;
     BoundaryKind bc;
     DiffusionKind ddt;
-    int gather;  // threads per particle in the GPU gather (both layouts are tested)
+    int gather;  // GPU gather: 3 = row split, 1 = one thread per particle (both are tested)
+    int reach;   // cell reach of both backends (0: each backend's default, CPU 4, CUDA 1)
   };
-  const Combo combos[] = {{EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3},
-                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1},
-                          {EosKind::tait, BoundaryKind::mdbc, DiffusionKind::none, 3}};
+  const Combo combos[] = {{EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 0},
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 0},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 0},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 0},
+                          {EosKind::tait, BoundaryKind::mdbc, DiffusionKind::none, 3, 0},
+                          // the 5-row split and the plain gather over the 5 x 5 stencil of h cells
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 2},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 2}};
   const int steps = 50;
   for (const Combo& k : combos) {
     test::TankGeometry g;
-    const RunConfig c = test::tank_config(g, k.eos, k.bc, k.ddt);
+    RunConfig c = test::tank_config(g, k.eos, k.bc, k.ddt);
+    c.cell_reach = k.reach;
     const ParticleSet init = test::stirred_tank(c, g, 7);
     auto cpu = make_cpu_solver(c, init);
     cuda::CudaOptions opt;
@@ -101,9 +106,9 @@ TEST(CudaLoop, ParityWithCpu) {
     EXPECT_EQ(gpu->step_count(), cpu->step_count());
     EXPECT_NEAR(gpu->time(), cpu->time(), 1e-5 * cpu->time());
     const FieldDiff d = compare(cpu->particles(), gpu->particles());
-    std::printf("[cuda parity] eos %d bc %d ddt %d gather %d, %d steps, %zu particles: max |dx| %.3g m, "
-                "|dv| %.3g m/s, |drho| fluid %.3g boundary %.3g kg/m^3, dt rel %.3g, pairs rel %.3g\n",
-                int(k.eos), int(k.bc), int(k.ddt), k.gather, steps, init.size(), d.pos, d.vel, d.rho_fluid,
+    std::printf("[cuda parity] eos %d bc %d ddt %d gather %d reach %d, %d steps, %zu particles: max |dx| "
+                "%.3g m, |dv| %.3g m/s, |drho| fluid %.3g boundary %.3g kg/m^3, dt rel %.3g, pairs rel %.3g\n",
+                int(k.eos), int(k.bc), int(k.ddt), k.gather, k.reach, steps, init.size(), d.pos, d.vel, d.rho_fluid,
                 d.rho_boundary, dt_rel, pairs_rel);
     EXPECT_EQ(d.missing, 0u);
     EXPECT_LT(d.pos, 1e-6);

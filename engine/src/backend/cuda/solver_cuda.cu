@@ -551,14 +551,14 @@ __global__ void __launch_bounds__(128) interaction_kernel(std::uint32_t n, Parti
   accumulate_step_stats(ctl, acc2, mu, cm, pairs);
 }
 
-// Row-split gather: a block of 3 kPB threads handles kPB particles; thread group r = 0, 1, 2
-// gathers row cz - 1 + r of the particle's 3x3 cell stencil, through a one-row view of the grid
-// (ncz = 1, cell_start moved to that row), with the very same interact_fluid /
-// interact_boundary_dbc (gravity left out of the partial sums and added once). The three
-// partial sums are added in shared memory. Three times the threads of the plain gather: for
-// sizes that do not fill the GPU with one thread per particle. Cell reach 1 only (a loop over
-// the rows of a wider stencil spilled registers under the 56-register bound); with finer cells
-// the plain gather runs.
+// Row-split gather: a block of kRows kPB threads handles kPB particles; thread group r =
+// 0 .. kRows - 1 gathers row cz - reach + r of the particle's (2 reach + 1)^2 cell stencil
+// (kRows = 2 reach + 1), through a one-row view of the grid (ncz = 1, cell_start moved to that
+// row: the view's stencil is that row's 2 reach + 1 cells), with the very same interact_fluid /
+// interact_boundary_dbc (gravity left out of the partial sums and added once). The partial sums
+// are added in shared memory, in row order. kRows times the threads of the plain gather: for
+// sizes that do not fill the GPU with one thread per particle. One instantiation per row count
+// (a loop over the rows inside one thread spilled registers under the 56-register bound).
 __device__ inline CellGridView one_row(const CellGridView& G, int row) {
   CellGridView g = G;
   g.ncz = 1;
@@ -566,27 +566,28 @@ __device__ inline CellGridView one_row(const CellGridView& G, int row) {
   return g;
 }
 
-// WCF_SPLIT_MIN_BLOCKS: minimum resident blocks per SM for the split gather, 6 by default (192
-// threads each: at most 56 registers). Left to itself the compiler gave the paper's physics
+// WCF_SPLIT_MIN_BLOCKS: minimum resident blocks per SM for the 3-row split gather, 6 by default
+// (192 threads each: at most 56 registers). Left to itself the compiler gave the paper's physics
 // (Morris, Fourtakas, mDBC) 60 registers once the density became rho - rho0 (5 blocks per SM,
 // about 10 % slower, docs/performance.md); with the bound it fits 56 with no spill (`nvcc
 // -Xptxas -v`), and so do the other seven instantiations. A build switch for benchmarking register
-// limits (7 was tried: 40 registers, 44 B spill, slower).
+// limits (7 was tried: 40 registers, 44 B spill, slower). The wider splits keep the same bound:
+// as many blocks as fit WCF_SPLIT_MIN_BLOCKS x 192 threads per SM.
 #ifndef WCF_SPLIT_MIN_BLOCKS
 #define WCF_SPLIT_MIN_BLOCKS 6
 #endif
-#define WCF_SPLIT_BOUNDS(t) __launch_bounds__(t, WCF_SPLIT_MIN_BLOCKS)
-template <class Phys, int kPB>
-__global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t n_cap, ParticleView P,
-                                                                    CellGridView G, Phys ph,
-                                                                    float* ax, float* az,
-                                                                    float* drho, bool obc,
-                                                                    Control* ctl) {
+constexpr int split_min_blocks(int threads) { return WCF_SPLIT_MIN_BLOCKS * 192 / threads; }
+template <class Phys, int kPB, int kRows>
+__global__ void __launch_bounds__(kRows * kPB, split_min_blocks(kRows * kPB))
+    interaction_split_kernel(std::uint32_t n_cap, ParticleView P, CellGridView G, Phys ph, float* ax,
+                             float* az, float* drho, bool obc, Control* ctl) {
   static_assert(kPB % 32 == 0, "whole warps per row group");
+  static_assert(kRows % 2 == 1, "rows cz - reach .. cz + reach");
+  constexpr int kReach = (kRows - 1) / 2;
   if (ctl->stop) return;
   const std::uint32_t n = n_cap < ctl->n_act ? n_cap : ctl->n_act;
-  __shared__ float s_ax[3][kPB], s_az[3][kPB], s_dr[3][kPB], s_mu[3][kPB];
-  __shared__ std::uint32_t s_pairs[3][kPB];
+  __shared__ float s_ax[kRows][kPB], s_az[kRows][kPB], s_dr[kRows][kPB], s_mu[kRows][kPB];
+  __shared__ std::uint32_t s_pairs[kRows][kPB];
   const int r = threadIdx.x / kPB, l = threadIdx.x % kPB;
   const std::uint32_t a = blockIdx.x * kPB + l;
   InteractionResult res;
@@ -594,7 +595,7 @@ __global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t
   if (a < n && !imposed) {
     int cx, cz;
     G.cell_of(P.x[a], P.z[a], cx, cz);
-    const int row = cz - 1 + r;
+    const int row = cz - kReach + r;
     if (row >= 0 && row < G.ncz) {
       Phys ph0 = ph;
       ph0.gravity = 0.f;
@@ -616,24 +617,33 @@ __global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t
   float acc2 = 0.f, mu = 0.f, cm = 0.f;
   std::uint32_t pairs = 0;
   if (a < n) {
-    pairs = s_pairs[0][l] + s_pairs[1][l] + s_pairs[2][l];
-    const float d = (s_dr[0][l] + s_dr[1][l]) + s_dr[2][l];
+    float d = s_dr[0][l], fx = s_ax[0][l], fz = s_az[0][l];
+    pairs = s_pairs[0][l];
+    mu = s_mu[0][l];
+#pragma unroll
+    for (int k = 1; k < kRows; ++k) {  // row order: ((row 0 + row 1) + row 2) + ...
+      d += s_dr[k][l];
+      fx += s_ax[k][l];
+      fz += s_az[k][l];
+      pairs += s_pairs[k][l];
+      mu = fmaxf(mu, s_mu[k][l]);
+    }
     if (imposed) {
       ax[a] = 0.f;
       az[a] = 0.f;
       drho[a] = 0.f;
+      mu = 0.f;
       cm = P.c[a];
     } else if (P.type[a] == kBoundary) {
       ax[a] = 0.f;
       az[a] = 0.f;
       drho[a] = Phys::boundary == BoundaryKind::dbc ? d : 0.f;
+      mu = 0.f;
     } else {
-      const float fx = (s_ax[0][l] + s_ax[1][l]) + s_ax[2][l];
-      const float fz = ((s_az[0][l] + s_az[1][l]) + s_az[2][l]) - ph.gravity;
+      fz -= ph.gravity;
       ax[a] = fx;
       az[a] = fz;
       drho[a] = d;
-      mu = fmaxf(fmaxf(s_mu[0][l], s_mu[1][l]), s_mu[2][l]);
       acc2 = __fadd_rn(__fmul_rn(fx, fx), __fmul_rn(fz, fz));
       cm = P.c[a];
     }
@@ -641,7 +651,9 @@ __global__ void WCF_SPLIT_BOUNDS(3 * kPB) interaction_split_kernel(std::uint32_t
   accumulate_step_stats(ctl, acc2, mu, cm, pairs);
 }
 
-constexpr int kSplitPB = 64;  // particles per block of the row-split gather (192 threads)
+// Particles per block of the row-split gather: 64 at 3 rows (192 threads), 32 at 5 (160).
+template <int kRows>
+constexpr int split_pb() { return kRows == 3 ? 64 : 32; }
 // Below this many particles the row-split gather is used by default (docs/performance.md).
 constexpr std::size_t kSplitBelow = 2000000;
 
@@ -1346,7 +1358,7 @@ class SolverCuda final : public Solver {
     n_ = obc_ ? static_cast<std::uint32_t>(all.size()) : n_act;
     gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
-    if (grid_.reach != 1) gather_ = 1;  // the row split covers the 3-row stencil only
+    if (grid_.reach > 2) gather_ = 1;  // the row split covers cell reach 1 and 2
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
     lim_ = guard_limits(cfg);
 
@@ -1912,12 +1924,21 @@ class SolverCuda final : public Solver {
     return k;
   }
 
-  // The gather of one force evaluation, in the selected layout (1 or 3 threads per particle).
+  template <int kRows>
+  void launch_split(const ParticleView& P, const CellGridView& G, cudaStream_t s) {
+    constexpr int pb = split_pb<kRows>();
+    interaction_split_kernel<Phys, pb, kRows><<<grid_of(n_, pb), kRows * pb, 0, s>>>(
+        n_, P, G, ph_, ax_.ptr, az_.ptr, drho_.ptr, obc_, ctl_.ptr);
+  }
+
+  // The gather of one force evaluation, in the selected layout (one thread per particle, or
+  // the row split: 2 reach + 1 threads per particle at cell reach 1 and 2).
   void launch_gather(const ParticleView& P, const CellGridView& G, cudaStream_t s, int mode) {
-    if (mode == 3 && G.reach == 1)  // (the row split covers the 3-row stencil only)
-      interaction_split_kernel<Phys, kSplitPB><<<grid_of(n_, kSplitPB), 3 * kSplitPB, 0, s>>>(
-          n_, P, G, ph_, ax_.ptr, az_.ptr, drho_.ptr, obc_, ctl_.ptr);
-    else
+    if (mode == 3 && G.reach == 1)
+      launch_split<3>(P, G, s);
+    else if (mode == 3 && G.reach == 2)
+      launch_split<5>(P, G, s);
+    else  // (cell reach 3 and 4: the plain gather)
       interaction_kernel<<<grid_of(n_, 128), 128, 0, s>>>(n_, P, G, ph_, ax_.ptr, az_.ptr,
                                                          drho_.ptr, obc_, ctl_.ptr);
   }
@@ -2201,7 +2222,7 @@ class SolverCuda final : public Solver {
   bool host_valid_ = false;
   std::uint32_t n_ = 0, ncells_ = 0;
   int key_bits_ = 1;
-  int gather_ = 1;  // threads per particle in the gather: 1 or 3 (row split)
+  int gather_ = 1;  // the gather's layout: 1 (one thread per particle) or 3 (row split)
   int ghost_ = kGhostHelpers;  // threads per listed particle in the mDBC / buffer gathers: 1 or 16
   CellGridView grid_;
   GuardLimits lim_{};

@@ -38,8 +38,9 @@ struct CudaOptions {
   bool lookahead = false;
   long long max_steps = -1;  // look-ahead only: never run past this step count (-1: none)
   int max_batch = 2048;      // look-ahead only: steps per batch at most
-  // Threads per particle in the gather: 1, 3 (one per row of the 3x3 cell stencil, partial
-  // sums added in shared memory) or 0 = by size (3 below 2 M particles).
+  // The gather's layout: 1 (one thread per particle), 3 (row split: one thread per row of the
+  // cell stencil, 3 rows at cell reach 1 and 5 at 2, partial sums added in shared memory; at
+  // cell reach 3 and 4 the plain gather runs) or 0 = by size (3 below 2 M particles).
   int gather = 0;
   // Threads per listed particle in the mDBC and buffer ghost-node gathers (boundary densities,
   // buffer_impose): 16 (the candidates' terms computed in parallel, added by one thread in the
@@ -81,7 +82,7 @@ struct BenchResult {
   double force_us = 0;                 // one interaction-gather kernel, mean (events)
   double pairs_per_force = 0;          // interactions of one gather
   double interactions_per_s_force = 0; // of the gather kernel alone
-  int gather = 1;                      // threads per particle of the gather used in the step
+  int gather = 1;                      // layout of the gather used in the step (1, 3 = row split)
   double force_us_other = 0;           // the gather kernel in the other layout (3 <-> 1)
   double bytes_per_particle = 0;       // device memory taken by the solver / particles
   double sim_time = 0;                 // simulated time reached
