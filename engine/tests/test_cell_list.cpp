@@ -188,3 +188,42 @@ TEST(CellList, ListOfTnMissesOnlyNegligiblePairsAtTheHalfStep) {
   EXPECT_GT(big.missed, 0u);
   EXPECT_GT(big.max_missed_w, 1e-4);
 }
+
+// The GPU's cell starts (sorted_cell_start: a binary search per cell over the sorted keys) equal
+// the CPU's counting sort, on a flume-like cloud: water up to z = 0.4 under empty cells up to
+// z = 1.0 (the air, the runs of empty cells the search must fill), at every cell reach, with the
+// reservoir (key ncells) and dead slots (key ncells + 1) that the GPU sorts behind the active
+// particles, whose starts are the active and the live counts.
+TEST(CellList, BinarySearchStartsEqualCountingSortStarts) {
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> ux(0.0, 3.0), uz(0.0, 0.4);
+  std::vector<double> x(5000), z(5000);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    x[i] = ux(rng);
+    z[i] = uz(rng);
+  }
+  for (int reach = 1; reach <= kMaxCellReach; ++reach) {
+    CellList cl;
+    cl.configure_support(0.0, 3.0, 0.0, 1.0, 0.1, reach);
+    cl.build(x.data(), z.data(), x.size());
+    const CellGridView v = cl.view();
+    const auto ncells = static_cast<std::uint32_t>(v.ncx * v.ncz);
+    std::vector<std::uint32_t> keys;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      keys.push_back(static_cast<std::uint32_t>(v.cell_index(x[i], z[i])));
+    const std::size_t n_act = keys.size(), n_reservoir = 37, n_dead = 11;
+    keys.insert(keys.end(), n_reservoir, ncells);
+    keys.insert(keys.end(), n_dead, ncells + 1);
+    std::sort(keys.begin(), keys.end());
+    const auto n = static_cast<std::uint32_t>(keys.size());
+    std::size_t empty = 0;
+    for (std::uint32_t c = 0; c <= ncells; ++c) {
+      ASSERT_EQ(sorted_cell_start(keys.data(), n, c), cl.cell_start()[c]) << "reach " << reach << " cell " << c;
+      if (c < ncells && cl.cell_start()[c] == cl.cell_start()[c + 1]) ++empty;
+    }
+    EXPECT_GT(empty, ncells / 2u) << "the air band: most cells empty";  // not vacuous
+    EXPECT_EQ(sorted_cell_start(keys.data(), n, ncells), n_act);
+    EXPECT_EQ(sorted_cell_start(keys.data(), n, ncells + 1), n_act + n_reservoir);
+    EXPECT_EQ(sorted_cell_start(keys.data(), n, ncells + 2), n);
+  }
+}

@@ -27,6 +27,23 @@ inline int cell_reach_or(int requested, int backend_default) {
   return requested > 0 ? requested : backend_default;
 }
 
+// Start of cell c in keys sorted ascending (n of them): the first position whose key is >= c, n
+// if none (cell c spans [start(c), start(c + 1))). A binary search, so every cell's start is
+// computed on its own: the GPU fills all cells in parallel, the empty ones (the air above the
+// water: tens of thousands of cells at fine cell reach) included.
+WCF_HD inline std::uint32_t sorted_cell_start(const std::uint32_t* sorted_keys, std::uint32_t n,
+                                              std::uint32_t c) {
+  std::uint32_t lo = 0, hi = n;
+  while (lo < hi) {
+    const std::uint32_t mid = lo + (hi - lo) / 2;
+    if (sorted_keys[mid] < c)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
 // Plain view usable on host and device.
 struct CellGridView {
   double xmin = 0, zmin = 0;

@@ -240,26 +240,25 @@ __global__ void keys_kernel(std::uint32_t n, std::uint32_t ncells, const double*
   keys[a] = slot_key(a, G, ncells, x[a], z[a], ctl);
 }
 
-// Cell starts from sorted keys: slot i starts the cells (key[i-1], key[i]]; the last slot
-// also closes the cells after it (start = n) up to ncells + 1. O(n + ncells), no atomics.
-// start[ncells] is the number of active particles, start[ncells + 1] active + reservoir: the
-// thread that writes them stores them in the control block (n_act, n_live).
-__device__ inline void write_cell_starts(std::uint32_t i, std::uint32_t n, std::uint32_t ncells,
-                                         const std::uint32_t* skeys, std::uint32_t* start,
-                                         Control* ctl) {
-  const long long k = skeys[i];
-  const long long kp = i > 0 ? static_cast<long long>(skeys[i - 1]) : -1;
-  const long long last = static_cast<long long>(ncells) + 1;
-  // (plain store loops: the first and the last slot write every empty cell before / after
-  // them, thousands of entries in one thread; the counts are set outside these loops)
-  for (long long c = kp + 1; c <= k; ++c) start[c] = i;
-  if (kp < last - 1 && last - 1 <= k) ctl->n_act = i;
-  if (kp < last && last <= k) ctl->n_live = i;
-  if (i == n - 1) {
-    for (long long c = k + 1; c <= last; ++c) start[c] = n;
-    if (k < last - 1) ctl->n_act = n;
-    if (k < last) ctl->n_live = n;
-  }
+// Cell starts from sorted keys, one thread per entry c = 0 .. ncells + 1 (sorted_cell_start,
+// neighbour/cell_list.h: a binary search, all cells in parallel). start[ncells] is the number of
+// active particles, start[ncells + 1] active + reservoir: the threads that write them store them
+// in the control block (n_act, n_live). (The loop it replaces had the slot after each run of
+// empty cells write all of them: one thread wrote the ~96,000 empty cells of the air above test
+// 3's water at cell reach 4, 1 ms a step; docs/performance.md "Cell starts".)
+__device__ inline void write_cell_start(std::uint32_t c, std::uint32_t n, std::uint32_t ncells,
+                                        const std::uint32_t* skeys, std::uint32_t* start,
+                                        Control* ctl) {
+  if (c > ncells + 1) return;
+  const std::uint32_t s = sorted_cell_start(skeys, n, c);
+  start[c] = s;
+  if (c == ncells) ctl->n_act = s;
+  if (c == ncells + 1) ctl->n_live = s;
+}
+
+// Threads of a launch over both the n slots and the ncells + 2 cell starts.
+__host__ __device__ inline std::uint32_t slots_and_starts(std::uint32_t n, std::uint32_t ncells) {
+  return n > ncells + 2 ? n : ncells + 2;
 }
 
 template <class Phys>
@@ -275,6 +274,7 @@ __global__ void permute_kernel(std::uint32_t n, std::uint32_t ncells, const std:
                                float* p, float* c, Phys ph, Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  write_cell_start(i, n, ncells, skeys, start, ctl);  // (launched over slots_and_starts threads)
   if (i >= n) return;
   const std::uint32_t j = order[i];
   sx[i] = x[j];
@@ -289,15 +289,12 @@ __global__ void permute_kernel(std::uint32_t n, std::uint32_t ncells, const std:
   sgz[i] = gz[j];
   p[i] = ph.eos.pressure_from_dev(r);
   c[i] = ph.eos.sound_speed_from_dev(r);
-  write_cell_starts(i, n, ncells, skeys, start, ctl);
 }
 
 __global__ void cell_start_kernel(std::uint32_t n, std::uint32_t ncells, const std::uint32_t* skeys,
                                   std::uint32_t* start, Control* ctl) {
   if (ctl->stop) return;
-  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= n) return;
-  write_cell_starts(i, n, ncells, skeys, start, ctl);
+  write_cell_start(blockIdx.x * blockDim.x + threadIdx.x, n, ncells, skeys, start, ctl);
 }
 
 template <class Phys>
@@ -1972,7 +1969,8 @@ class SolverCuda final : public Solver {
   void enqueue_cells(const double* x, const double* z, cudaStream_t s) {
     keys_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, ncells_, x, z, grid_, keys_.ptr, ctl_.ptr);
     sort(order2_.ptr, s);
-    cell_start_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, ncells_, skeys_.ptr, start2_.ptr, ctl_.ptr);
+    cell_start_kernel<<<grid_of(ncells_ + 2, 256), 256, 0, s>>>(n_, ncells_, skeys_.ptr, start2_.ptr,
+                                                                 ctl_.ptr);
   }
 
   // The compact index lists need building when a kernel reads them (mDBC, open boundaries).
@@ -2017,7 +2015,7 @@ class SolverCuda final : public Solver {
       keys_kernel<<<g256, 256, 0, s>>>(n_, ncells_, cur_.x.ptr, cur_.z.ptr, grid_, keys_.ptr, ctl);
     }
     sort(order1_.ptr, s);
-    permute_kernel<<<g256, 256, 0, s>>>(
+    permute_kernel<<<grid_of(slots_and_starts(n_, ncells_), 256), 256, 0, s>>>(
         n_, ncells_, order1_.ptr, skeys_.ptr, start1_.ptr, cur_.x.ptr, cur_.z.ptr, cur_.vx.ptr,
         cur_.vz.ptr, cur_.rho_dev.ptr, stat_.id.ptr, stat_.type.ptr, stat_.gx.ptr, stat_.gz.ptr,
         saved_.x.ptr, saved_.z.ptr, saved_.vx.ptr, saved_.vz.ptr, saved_.rho_dev.ptr, tmp_.id.ptr,
