@@ -245,7 +245,8 @@ __global__ void keys_kernel(std::uint32_t n, std::uint32_t ncells, const double*
 // active particles, start[ncells + 1] active + reservoir: the threads that write them store them
 // in the control block (n_act, n_live). (The loop it replaces had the slot after each run of
 // empty cells write all of them: one thread wrote the ~96,000 empty cells of the air above test
-// 3's water at cell reach 4, 1 ms a step; docs/performance.md "Cell starts".)
+// 3's water at cell reach 4, 1 ms a step; docs/performance.md "One list and the cell reach
+// measured; the empty-cell starts".)
 __device__ inline void write_cell_start(std::uint32_t c, std::uint32_t n, std::uint32_t ncells,
                                         const std::uint32_t* skeys, std::uint32_t* start,
                                         Control* ctl) {
