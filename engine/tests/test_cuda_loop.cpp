@@ -55,8 +55,6 @@ FieldDiff compare(const ParticleSet& a, const ParticleSet& b) {
   return d;
 }
 
-// The test tank with random fluid velocities (+-0.1 m/s), so that every term acts.
-
 }  // namespace
 
 // Same case, same number of steps on both backends: every field agrees within float rounding

@@ -258,7 +258,7 @@ __device__ inline void write_cell_start(std::uint32_t c, std::uint32_t n, std::u
 }
 
 // Threads of a launch over both the n slots and the ncells + 2 cell starts.
-__host__ __device__ inline std::uint32_t slots_and_starts(std::uint32_t n, std::uint32_t ncells) {
+inline std::uint32_t slots_and_starts(std::uint32_t n, std::uint32_t ncells) {
   return n > ncells + 2 ? n : ncells + 2;
 }
 
