@@ -29,9 +29,10 @@ import shutil
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "cases" / "paper"
@@ -315,6 +316,27 @@ def write_results(out: Path, rows: Sequence[Outcome]) -> None:
     (out / "stability.md").write_text("\n".join(md) + "\n", encoding="utf-8")
 
 
+def run_points(pts: Sequence[LadderPoint], work: Path, engine: Path, threads: int | None,
+               backend: str | None, jobs: int, keep: bool, out: Path,
+               run: Callable[..., Outcome] = run_point) -> list[Outcome]:
+    """Every point, jobs at a time (each an engine process); the results in ladder order,
+    written to out after each point ends, so an interrupted run keeps what it measured."""
+    done: dict[int, Outcome] = {}
+
+    def finished(i: int, o: Outcome) -> None:
+        done[i] = o
+        print(f"{o.axis:10s} {o.label:32s} {o.status:8s} {o.message[:150]}", flush=True)
+        if o.status == "stable" and not keep:
+            shutil.rmtree(o.case_dir, ignore_errors=True)
+        write_results(out, [done[k] for k in sorted(done)])
+
+    with ThreadPoolExecutor(max_workers=jobs) as ex:
+        futs = {ex.submit(run, pt, work, engine, threads, backend): i for i, pt in enumerate(pts)}
+        for f in as_completed(futs):
+            finished(futs[f], f.result())
+    return [done[k] for k in sorted(done)]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="stability", description=__doc__.split("\n\n")[0],
                                 epilog=__doc__.split("\n\n", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -330,6 +352,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             s.add_argument("--threads", type=int, default=None)
             s.add_argument("--backend", choices=("cpu", "cuda"), default=None, help="engine --backend (default: its own)")
             s.add_argument("--keep", action="store_true", help="keep the case directories (default: only failed ones)")
+            s.add_argument("--jobs", type=int, default=1,
+                           help="points run at once (default 1); on one GPU several small points share it")
     b = sub.add_parser("blocking")
     b.add_argument("--case", default=str(T12))
     b.add_argument("--lo", type=float, default=-0.09)
@@ -353,14 +377,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out).resolve()
     work = out / "cases"
     work.mkdir(parents=True, exist_ok=True)
-    rows: list[Outcome] = []
-    for pt in pts:
-        o = run_point(pt, work, Path(args.engine), args.threads, args.backend)
-        rows.append(o)
-        print(f"{o.axis:10s} {o.label:32s} {o.status:8s} {o.message[:150]}", flush=True)
-        if o.status == "stable" and not args.keep:
-            shutil.rmtree(o.case_dir, ignore_errors=True)
-        write_results(out, rows)
+    if args.jobs < 1:
+        print("stability: error: --jobs must be at least 1", file=sys.stderr)
+        return 2
+    rows = run_points(pts, work, Path(args.engine), args.threads, args.backend, args.jobs,
+                      keep=args.keep, out=out)
     print(f"stability: wrote {out / 'stability.csv'} and {out / 'stability.md'}")
     return 0
 

@@ -81,3 +81,37 @@ def test_opposing_current_at_blocking_is_refused(stab, tmp_path):
     msg = bad.stderr
     assert "test12_focused_power_opposing.xml:12" in msg and "blocked by the current" in msg
     assert "Hz" in msg and "U + c_g" in msg
+
+
+def test_points_run_in_parallel_keep_ladder_order_and_are_written_as_they_end(stab, tmp_path):
+    # run_points with jobs=3 over four points whose "runs" end in reverse order (the first
+    # sleeps longest): stability.csv is rewritten as each ends, and lists the points in ladder
+    # order; stable points' case directories are removed, a failed one's kept.
+    import csv
+    import threading
+    import time
+
+    pts = [stab.LadderPoint("cfl", str(k), stab.DAMBREAK, (), 60) for k in range(4)]
+    running, peak, lock = [0], [0], threading.Lock()
+
+    def fake_run(pt, work, engine, threads, backend):
+        with lock:
+            running[0] += 1
+            peak[0] = max(peak[0], running[0])
+        time.sleep(0.1 * (4 - int(pt.label)))
+        d = work / f"case{pt.label}"
+        d.mkdir(parents=True)
+        with lock:
+            running[0] -= 1
+        if pt.label == "2":
+            return stab.Outcome(axis=pt.axis, label=pt.label, status="failed", fault="NaN", t_fail=0.5,
+                                step_fail=10, particle=7, x=0.1, z=0.2, case_dir=str(d))
+        return stab.Outcome(axis=pt.axis, label=pt.label, status="stable", case_dir=str(d))
+
+    rows = stab.run_points(pts, tmp_path / "cases", tmp_path / "no-engine", None, None, 3,
+                           keep=False, out=tmp_path, run=fake_run)
+    assert [r.label for r in rows] == ["0", "1", "2", "3"]
+    assert peak[0] == 3
+    with open(tmp_path / "stability.csv", newline="", encoding="utf-8") as f:
+        assert [r["label"] for r in csv.DictReader(f)] == ["0", "1", "2", "3"]
+    assert sorted(p.name for p in (tmp_path / "cases").iterdir()) == ["case2"]
