@@ -363,19 +363,27 @@ __global__ void mdbc_kernel(const std::uint32_t* list, const unsigned int* count
 // layouts). The one-thread mdbc_kernel / impose_kernel walk the ~160 candidates of the 3x3
 // cells around a ghost node in one thread each, with only a few thousand threads in flight:
 // latency-bound (a chain of dependent loads per candidate). The split kernels give each listed
-// particle kGhostHelpers threads: helper j computes the terms (ghost_node_term, the
-// per-neighbour arithmetic of ghost_node_sums, physics/interaction.h) of the candidates at
-// positions j, j + kGhostHelpers, ... of the particle's candidate sequence (the order of
-// for_each_candidate: rows z0..z1, each row's slots in order) into shared memory, and helper 0
-// then adds them with MdbcSums::add in that sequence order, as ghost_node_sums does. The sums
-// are therefore those of the one-thread path (the same operations in the same order: the CPU
-// parity tests keep their bounds; summing partial sums per cell instead was emulated on the
-// host at 1.5e-3 kg/m^3 from the CPU's boundary densities, above Cuda.ForceEvaluationMatchesCpu's
-// 1e-3), and deterministic. Candidates beyond kGhostCap positions are computed by helper 0
-// itself, in sequence (correct for any count, only slower).
+// particle kGhostHelpers threads, in two phases:
+//  1. helper j computes the terms (ghost_node_term, the per-neighbour arithmetic of
+//     ghost_node_sums, physics/interaction.h) of the candidates at positions j, j + kGhostHelpers,
+//     ... of the particle's candidate sequence (the order of for_each_candidate: rows z0..z1,
+//     each row's slots in order) into shared memory, zeros where the candidate is not a neighbour;
+//  2. helper k < 12 adds up entry k of the sums (MdbcSums::a[0..8], b[0..2]) over the whole
+//     sequence, in sequence order, and helper 12 counts the neighbours; helper 0 collects them.
+// Every entry of the sums is therefore the same additions in the same order as in
+// ghost_node_sums (the entries are independent; adding a zero term leaves a sum unchanged), so
+// the CPU parity tests keep their bounds and the result is deterministic (summing partial sums
+// per cell instead was emulated on the host at 1.5e-3 kg/m^3 from the CPU's boundary densities,
+// above Cuda.ForceEvaluationMatchesCpu's 1e-3). Phase 2 used to be one thread adding all twelve
+// entries, candidate by candidate: about 160 serial steps of a dozen operations each. Candidates
+// beyond kGhostCap positions are computed again by each adding helper, in sequence (correct for
+// any count, only slower).
 constexpr int kGhostHelpers = 16;
 constexpr int kGhostPB = 8;     // listed particles per block of the split kernels (128 threads)
 constexpr int kGhostCap = 192;  // candidate terms per particle held in shared memory
+constexpr int kGhostSums = 12;  // entries of MdbcSums::a and ::b
+static_assert(kGhostCap % kGhostHelpers == 0, "phase 1 is unrolled over kGhostCap / kGhostHelpers");
+static_assert(kGhostHelpers > kGhostSums, "phase 2 needs a helper per entry and one counting");
 
 // The candidate sequence of for_each_candidate (neighbour/cell_list.h) around (x, z): up to
 // 2 reach + 1 row ranges [begin[r], begin[r] + len[r]) of sorted slots (empty where the row is
@@ -416,15 +424,39 @@ __device__ inline CandidateRows candidate_rows(const CellGridView& G, double x, 
   return c;
 }
 
-// Terms of the kPB particles of a block (plain arrays: no initialisers in shared memory).
+// Terms of the kPB particles of a block (plain arrays: no initialisers in shared memory), then
+// their sums.
+enum GhostValue { kVol, kDev, kDx, kDz, kW, kGwx, kGwz, kGhostValues };
 template <int kPB>
 struct GhostTerms {
-  float v[7][kGhostCap][kPB];  // vol, rho_dev, dx, dz, w, gwx, gwz
+  // (+1: phase 2's helpers in one warp read different rows: a row stride of 8 banks mod 32)
+  float v[kGhostValues][kGhostCap + 1][kPB];
   std::uint8_t ok[kGhostCap][kPB];
+  float sum[kGhostSums][kPB];
+  int n[kPB];
 };
 
+// Entry k of MdbcSums (a[0..8], then b[0..2]) is the sum of factor * (vol * weight) over the
+// terms (MdbcSums::add): which weight (w, gwx, gwz) and which factor (none, dx, dz, dev_b).
+__device__ inline int ghost_sum_weight(int k) { return k < 9 ? kW + k / 3 : kW + (k - 9); }
+__device__ inline int ghost_sum_factor(int k) {  // -1: none
+  if (k >= 9) return kDev;
+  return k % 3 == 0 ? -1 : (k % 3 == 1 ? kDx : kDz);
+}
+__device__ inline float ghost_term_value(const GhostTerm& t, int i) {
+  switch (i) {
+    case kVol: return t.vol;
+    case kDev: return t.dev;
+    case kDx: return t.dx;
+    case kDz: return t.dz;
+    case kW: return t.w;
+    case kGwx: return t.gwx;
+    default: return t.gwz;
+  }
+}
+
 // The split gather of one listed particle (slot l of the block; helper j): every thread of the
-// block calls it (it holds a barrier); on = the particle exists. Returns the sums in helper 0
+// block calls it (it holds barriers); on = the particle exists. Returns the sums in helper 0
 // (empty sums elsewhere). accept: the type filter of mdbc_ghost_sums / buffer_ghost_sums.
 template <int kPB, class Phys, class Accept>
 __device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double xg, double zg,
@@ -434,36 +466,56 @@ __device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double
   c.total = 0;
   if (on) c = candidate_rows(G, xg, zg);
   const std::uint32_t held = c.total < kGhostCap ? c.total : kGhostCap;
-  for (std::uint32_t pos = j; pos < held; pos += kGhostHelpers) {
-    GhostTerm t;
-    const bool ok = ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t);
-    sh.ok[pos][l] = ok ? 1 : 0;
-    if (ok) {
-      sh.v[0][pos][l] = t.vol;
-      sh.v[1][pos][l] = t.dev;
-      sh.v[2][pos][l] = t.dx;
-      sh.v[3][pos][l] = t.dz;
-      sh.v[4][pos][l] = t.w;
-      sh.v[5][pos][l] = t.gwx;
-      sh.v[6][pos][l] = t.gwz;
+  // phase 1 (unrolled, so the candidates' loads overlap)
+#pragma unroll
+  for (int q = 0; q < kGhostCap / kGhostHelpers; ++q) {
+    const std::uint32_t pos = j + q * kGhostHelpers;
+    if (pos < held) {
+      GhostTerm t{0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f};  // (written only where ok)
+      const bool ok = ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t);
+      sh.ok[pos][l] = ok ? 1 : 0;
+      sh.v[kVol][pos][l] = t.vol;
+      sh.v[kDev][pos][l] = t.dev;
+      sh.v[kDx][pos][l] = t.dx;
+      sh.v[kDz][pos][l] = t.dz;
+      sh.v[kW][pos][l] = t.w;
+      sh.v[kGwx][pos][l] = t.gwx;
+      sh.v[kGwz][pos][l] = t.gwz;
     }
+  }
+  __syncthreads();
+  // phase 2: one entry of the sums per helper, in sequence order
+  if (j < kGhostSums) {
+    const int wi = ghost_sum_weight(j), fi = ghost_sum_factor(j);
+    const int fr = fi < 0 ? kVol : fi;  // a row to read (ignored where there is no factor)
+    float acc = 0.f;
+    for (std::uint32_t pos = 0; pos < held; ++pos) {
+      const float vp = sh.v[kVol][pos][l] * sh.v[wi][pos][l];
+      const float f = fi < 0 ? 1.f : sh.v[fr][pos][l];
+      acc += f * vp;  // (1 * vp is exact: the sum of MdbcSums::add for the entries without a factor)
+    }
+    for (std::uint32_t pos = held; pos < c.total; ++pos) {
+      GhostTerm t;
+      if (!ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t)) continue;
+      const float vp = t.vol * ghost_term_value(t, wi);
+      acc += (fi < 0 ? 1.f : ghost_term_value(t, fi)) * vp;
+    }
+    sh.sum[j][l] = acc;
+  } else if (j == kGhostSums) {
+    int n = 0;
+    for (std::uint32_t pos = 0; pos < held; ++pos) n += sh.ok[pos][l];
+    for (std::uint32_t pos = held; pos < c.total; ++pos) {
+      GhostTerm t;
+      if (ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t)) ++n;
+    }
+    sh.n[l] = n;
   }
   __syncthreads();
   MdbcSums s;
   if (j != 0 || !on) return s;
-  for (std::uint32_t pos = 0; pos < c.total; ++pos) {  // ghost_node_sums' order
-    GhostTerm t;
-    bool ok;
-    if (pos < held) {
-      ok = sh.ok[pos][l] != 0;
-      if (ok)
-        t = GhostTerm{sh.v[0][pos][l], sh.v[1][pos][l], sh.v[2][pos][l], sh.v[3][pos][l],
-                      sh.v[4][pos][l], sh.v[5][pos][l], sh.v[6][pos][l]};
-    } else {
-      ok = ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t);
-    }
-    if (ok) add_term(s, t);
-  }
+  for (int k = 0; k < 9; ++k) s.a[k] = sh.sum[k][l];
+  for (int k = 0; k < 3; ++k) s.b[k] = sh.sum[9 + k][l];
+  s.n = sh.n[l];
   return s;
 }
 
