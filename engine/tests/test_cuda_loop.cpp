@@ -81,7 +81,10 @@ TEST(CudaLoop, ParityWithCpu) {
                           {EosKind::tait, BoundaryKind::mdbc, DiffusionKind::none, 3, 0},
                           // the 5-row split and the plain gather over the 5 x 5 stencil of h cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 2},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 2}};
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 2},
+                          // the 9-row split and the plain gather over the 9 x 9 stencil of h/2 cells
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 4},
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4}};
   const int steps = 50;
   for (const Combo& k : combos) {
     test::TankGeometry g;

@@ -701,7 +701,8 @@ __global__ void __launch_bounds__(kRows * kPB, split_min_blocks(kRows * kPB))
   accumulate_step_stats(ctl, acc2, mu, cm, pairs);
 }
 
-// Particles per block of the row-split gather: 64 at 3 rows (192 threads), 32 at 5 (160).
+// Particles per block of the row-split gather: 64 at 3 rows (192 threads), 32 at 5 (160) and 9
+// (288).
 template <int kRows>
 constexpr int split_pb() { return kRows == 3 ? 64 : 32; }
 // Below this many particles the row-split gather is used by default (docs/performance.md).
@@ -1408,7 +1409,7 @@ class SolverCuda final : public Solver {
     n_ = obc_ ? static_cast<std::uint32_t>(all.size()) : n_act;
     gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
                                                  : (ps_.size() < kSplitBelow ? 3 : 1);
-    if (grid_.reach > 2) gather_ = 1;  // the row split covers cell reach 1 and 2
+    if (grid_.reach == 3) gather_ = 1;  // the row split covers cell reach 1, 2 and 4
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
     lim_ = guard_limits(cfg);
 
@@ -1982,13 +1983,15 @@ class SolverCuda final : public Solver {
   }
 
   // The gather of one force evaluation, in the selected layout (one thread per particle, or
-  // the row split: 2 reach + 1 threads per particle at cell reach 1 and 2).
+  // the row split: 2 reach + 1 threads per particle at cell reach 1, 2 and 4).
   void launch_gather(const ParticleView& P, const CellGridView& G, cudaStream_t s, int mode) {
     if (mode == 3 && G.reach == 1)
       launch_split<3>(P, G, s);
     else if (mode == 3 && G.reach == 2)
       launch_split<5>(P, G, s);
-    else  // (cell reach 3 and 4: the plain gather)
+    else if (mode == 3 && G.reach == 4)
+      launch_split<9>(P, G, s);
+    else  // (cell reach 3: the plain gather)
       interaction_kernel<<<grid_of(n_, 128), 128, 0, s>>>(n_, P, G, ph_, ax_.ptr, az_.ptr,
                                                          drho_.ptr, obc_, ctl_.ptr);
   }
