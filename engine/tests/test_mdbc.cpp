@@ -107,3 +107,28 @@ TEST(Mdbc, BoundaryDensityOfHydrostaticTank) {
   }
   EXPECT_GT(checked, 50);
 }
+
+// The entry map (mdbc_entry_weight / _factor) that the CUDA split ghost gather sums by: each
+// entry, added term by term in the same order from its weight and factor, equals MdbcSums::add's
+// to the bit (the same operations), for random terms; a wrong weight or factor of any entry
+// fails (the weights and factors differ in magnitude and sign).
+TEST(Mdbc, EntryMapReproducesAdd) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  MdbcSums s;
+  float acc[kMdbcEntries] = {};
+  for (int b = 0; b < 150; ++b) {
+    const float vol = 4e-4f * (1.5f + u(rng)), dev = 3.f * u(rng), dx = 0.05f * u(rng),
+                dz = 0.05f * u(rng), w = 20.f * (1.1f + u(rng)), gwx = 300.f * u(rng),
+                gwz = 300.f * u(rng);
+    s.add(vol, dev, dx, dz, w, gwx, gwz);
+    const float weight[3] = {w, gwx, gwz}, factor[3] = {dx, dz, dev};
+    for (int k = 0; k < kMdbcEntries; ++k) {
+      const float vp = vol * weight[mdbc_entry_weight(k)];
+      const int f = mdbc_entry_factor(k);
+      acc[k] += (f < 0 ? 1.f : factor[f]) * vp;
+    }
+  }
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(acc[k], s.a[k]) << "entry a[" << k << "]";
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(acc[9 + k], s.b[k]) << "entry b[" << k << "]";
+}

@@ -47,6 +47,14 @@ struct MdbcSums {
   }
 };
 
+// The twelve entries of MdbcSums (a[0..8], then b[0..2]), each the sum over the neighbours of
+// factor * (vol * weight) as add() forms it. weight: 0 w, 1 gwx, 2 gwz; factor: -1 none (the
+// entry is the sum of vol * weight), 0 dx, 1 dz, 2 dev_b. The CUDA backend's split ghost gather
+// adds the entries one per thread from these (test: Mdbc.EntryMapReproducesAdd).
+constexpr int kMdbcEntries = 12;
+WCF_HD constexpr int mdbc_entry_weight(int k) { return k < 9 ? k / 3 : k - 9; }
+WCF_HD constexpr int mdbc_entry_factor(int k) { return k >= 9 ? 2 : k % 3 - 1; }
+
 struct MdbcResult {
   float rho_dev = 0.f;  // rho - rho0 at the particle
   int mode = 0;  // 0 no fluid neighbour, 1 Shepard fallback, 2 first-order corrected

@@ -381,7 +381,7 @@ __global__ void mdbc_kernel(const std::uint32_t* list, const unsigned int* count
 constexpr int kGhostHelpers = 16;
 constexpr int kGhostPB = 8;     // listed particles per block of the split kernels (128 threads)
 constexpr int kGhostCap = 192;  // candidate terms per particle held in shared memory
-constexpr int kGhostSums = 12;  // entries of MdbcSums::a and ::b
+constexpr int kGhostSums = kMdbcEntries;  // entries of MdbcSums::a and ::b
 static_assert(kGhostCap % kGhostHelpers == 0, "phase 1 is unrolled over kGhostCap / kGhostHelpers");
 static_assert(kGhostHelpers > kGhostSums, "phase 2 needs a helper per entry and one counting");
 
@@ -436,12 +436,13 @@ struct GhostTerms {
   int n[kPB];
 };
 
-// Entry k of MdbcSums (a[0..8], then b[0..2]) is the sum of factor * (vol * weight) over the
-// terms (MdbcSums::add): which weight (w, gwx, gwz) and which factor (none, dx, dz, dev_b).
-__device__ inline int ghost_sum_weight(int k) { return k < 9 ? kW + k / 3 : kW + (k - 9); }
-__device__ inline int ghost_sum_factor(int k) {  // -1: none
-  if (k >= 9) return kDev;
-  return k % 3 == 0 ? -1 : (k % 3 == 1 ? kDx : kDz);
+// The shared-memory rows of entry k's weight and factor (mdbc_entry_weight / _factor, mdbc.h;
+// factor -1: none).
+__device__ inline int ghost_sum_weight(int k) { return kW + mdbc_entry_weight(k); }
+__device__ inline int ghost_sum_factor(int k) {
+  constexpr int rows[3] = {kDx, kDz, kDev};
+  const int f = mdbc_entry_factor(k);
+  return f < 0 ? -1 : rows[f];
 }
 __device__ inline float ghost_term_value(const GhostTerm& t, int i) {
   switch (i) {
