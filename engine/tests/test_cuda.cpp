@@ -14,10 +14,10 @@ using namespace wcf;
 
 TEST(Cuda, ForceEvaluationMatchesCpu) {
   if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
-  // cell reach 0: each backend's default (CPU 4, CUDA 1); 2 on both: the GPU's 5-row split
-  // gather; 4 on both: the GPU's widest stencil (the 9-row split gather, 9-row candidate ranges
-  // of the ghost-node gathers)
-  for (int reach : {0, 2, 4})
+  // cell reach 1 and 2 on both: the GPU's 3- and 5-row split gathers; 4 on both (both
+  // backends' default): the GPU's widest stencil (the plain gather, 9-row candidate ranges of
+  // the ghost-node gathers)
+  for (int reach : {1, 2, 4})
   for (BoundaryKind bc : {BoundaryKind::mdbc, BoundaryKind::dbc}) {
     test::TankGeometry g;
     RunConfig c = test::tank_config(g, EosKind::tait, bc);

@@ -72,19 +72,22 @@ TEST(CudaLoop, ParityWithCpu) {
     BoundaryKind bc;
     DiffusionKind ddt;
     int gather;  // GPU gather: 3 = row split, 1 = one thread per particle (both are tested)
-    int reach;   // cell reach of both backends (0: each backend's default, CPU 4, CUDA 1)
+    int reach;   // cell reach of both backends (4 is both backends' default)
   };
-  const Combo combos[] = {{EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 0},
-                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 0},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 0},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 0},
-                          {EosKind::tait, BoundaryKind::mdbc, DiffusionKind::none, 3, 0},
+  const Combo combos[] = {// the 3-row split and the plain gather over the 3 x 3 stencil of 2h cells
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 1},
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 1},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 1},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 1},
+                          {EosKind::tait, BoundaryKind::mdbc, DiffusionKind::none, 3, 1},
                           // the 5-row split and the plain gather over the 5 x 5 stencil of h cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 2},
                           {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 2},
-                          // the 9-row split and the plain gather over the 9 x 9 stencil of h/2 cells
+                          // the 9-row split and the plain gather (the default) over the 9 x 9
+                          // stencil of h/2 cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 4},
-                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4}};
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 4}};
   const int steps = 50;
   for (const Combo& k : combos) {
     test::TankGeometry g;

@@ -20,9 +20,11 @@ namespace wcf {
 
 constexpr int kMaxCellReach = 4;  // the CUDA gathers hold 2 kMaxCellReach + 1 row ranges
 // The backends' defaults (wcf-engine --cell-reach 0), measured (docs/performance.md "Finer
-// cells"): the CPU step is 28 % faster at reach 4 than at 1 (test 12, 1 and 2 threads).
+// cells" and "The ghost sums by entry ... measured"): the CPU step is 28 % faster at reach 4
+// than at 1 (test 12, 1 and 2 threads); on an H100 test 3's step is 314 us at reach 4 against
+// 388 at 1, the 32 s of test 3 141.5 s against 171.4.
 constexpr int kCpuDefaultCellReach = 4;
-constexpr int kCudaDefaultCellReach = 1;
+constexpr int kCudaDefaultCellReach = 4;
 inline int cell_reach_or(int requested, int backend_default) {
   return requested > 0 ? requested : backend_default;
 }

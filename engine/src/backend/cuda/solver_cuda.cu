@@ -706,7 +706,9 @@ __global__ void __launch_bounds__(kRows * kPB, split_min_blocks(kRows * kPB))
 // (288).
 template <int kRows>
 constexpr int split_pb() { return kRows == 3 ? 64 : 32; }
-// Below this many particles the row-split gather is used by default (docs/performance.md).
+// Below this many particles the row-split gather is used by default at cell reach 1 and 2
+// (docs/performance.md). At reach 4 the plain gather is the default: the 9-row split measured
+// slower on an H100 (test 3: 84.8 against 81.8 us; the 1.13 M tank: 902 against 625 us).
 constexpr std::size_t kSplitBelow = 2000000;
 
 __device__ inline void reset_accum(Accum& a) {
@@ -1408,8 +1410,9 @@ class SolverCuda final : public Solver {
       n_act = n_live = static_cast<std::uint32_t>(ps_.size());
     }
     n_ = obc_ ? static_cast<std::uint32_t>(all.size()) : n_act;
-    gather_ = opt.gather == 1 || opt.gather == 3 ? opt.gather
-                                                 : (ps_.size() < kSplitBelow ? 3 : 1);
+    gather_ = opt.gather == 1 || opt.gather == 3
+                  ? opt.gather
+                  : (ps_.size() < kSplitBelow && grid_.reach <= 2 ? 3 : 1);
     if (grid_.reach == 3) gather_ = 1;  // the row split covers cell reach 1, 2 and 4
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
     lim_ = guard_limits(cfg);

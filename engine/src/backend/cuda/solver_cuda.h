@@ -40,7 +40,8 @@ struct CudaOptions {
   int max_batch = 2048;      // look-ahead only: steps per batch at most
   // The gather's layout: 1 (one thread per particle), 3 (row split: one thread per row of the
   // cell stencil, 3 rows at cell reach 1, 5 at 2 and 9 at 4, partial sums added in shared
-  // memory; at cell reach 3 the plain gather runs) or 0 = by size (3 below 2 M particles).
+  // memory; at cell reach 3 the plain gather runs) or 0 = the measured default (3 at cell
+  // reach 1 and 2 below 2 M particles, else 1).
   int gather = 0;
   // Threads per listed particle in the mDBC and buffer ghost-node gathers (boundary densities,
   // buffer_impose): 16 (the candidates' terms computed in parallel, added by one thread in the
