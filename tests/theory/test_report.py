@@ -42,3 +42,29 @@ def test_warnings_linear_range_and_blocking():
     assert not any("blocking" in m for m in far["warnings"])
     coarse = inspect_case(WaveSpec(kind="regular", height=0.05, period=2.0), CurrentSpec(), 1.5, dp=0.03)
     assert any("H/dp" in m for m in coarse["warnings"])
+
+
+def test_viscous_decay_is_lambs_in_deep_water():
+    from gencase.theory.report import viscous_kept
+    g, f, nu, x = 9.81, 1.0, 0.005, 6.0
+    om = 2 * math.pi * f
+    k = om * om / g  # deep water: c_g = g / (2 omega)
+    assert float(viscous_kept(k, g / (2 * om), nu, x)) == pytest.approx(math.exp(-2 * nu * k * k * x * 2 * om / g))
+
+
+def test_numerical_viscosity_warns_when_the_spectrum_loses_its_short_components():
+    # test 2 (JONSWAP, H_s 0.1 m, T_p 2 s, d 1.5 m, gauge at 6 m) at dp 0.02: nu = alpha h c0 / 8
+    w = WaveSpec(kind="irregular", spectrum="jonswap", hs=0.1, tp=2.0, gamma=3.3)
+    nu = 0.01 * 1.5 * math.sqrt(2) * 0.02 * 109.6 / 8
+    info = inspect_case(w, CurrentSpec(), 1.5, dp=0.02, domain_length=12, damping_length=6, duration=40, nu=nu)
+    visc = info["numerical_viscosity"]
+    assert visc["at_x_m"] == 6 and visc["nu_m2ps"] == nu
+    assert 0.8 < visc["rms_kept"] < 0.9  # measured on the H100: the SPH keeps 0.84 (docs/validation.md)
+    assert 0.75 < visc["f_half_hz"] < 1.0
+    assert any("numerical viscosity" in m for m in info["warnings"])
+    assert "numerical viscosity: nu = 0.00581" in format_inspect(info)
+    # a tenth of the viscosity keeps nearly all of it and does not warn; no nu: no estimate
+    calm = inspect_case(w, CurrentSpec(), 1.5, dp=0.02, domain_length=12, damping_length=6, duration=40, nu=nu / 10)
+    assert calm["numerical_viscosity"]["rms_kept"] > 0.97
+    assert not any("numerical viscosity" in m for m in calm["warnings"])
+    assert "numerical_viscosity" not in inspect_case(w, CurrentSpec(), 1.5, dp=0.02, domain_length=12)

@@ -9,6 +9,9 @@ H = 2 A_f for focused groups). Thresholds used for the warnings:
   - blocking: absolute group velocity c_g (= U + c_g,r) below 25 % of its no-current value
   - resolution: d/dp not an integer (paper, Altomare et al. 2017), H/dp < 5, L_min/dp < 10
   - irregular: the series repeats after 1/df; warning when the duration exceeds it
+  - numerical viscosity (given nu, e.g. the artificial viscosity's alpha h c0 / 8): the amplitude
+    each component keeps at mid-domain, exp(-2 nu k^2 x / c_g) (Lamb's decay carried at the group
+    velocity); warning when the components' rms keeps less than 0.9 there
 Recommended lengths follow the paper: focused groups L_domain = L_damping = 1.1 L_p (Section 4.2);
 regular/irregular L_domain = 2 L, L_damping = 1.0 L (the paper's 12 m / 6 m are 2.1-2.7 L and
 1.0-1.3 L).
@@ -32,6 +35,7 @@ URSELL_LIMIT = 26.0
 KA_LINEAR = 0.1
 BREAKING_WARN = 0.8
 BLOCKING_WARN = 0.25
+VISCOUS_RMS_WARN = 0.9
 
 
 def group_velocities(omega: FloatArray, k: FloatArray, profile: CurrentProfile, g: float) -> FloatArray:
@@ -51,6 +55,24 @@ def group_velocities(omega: FloatArray, k: FloatArray, profile: CurrentProfile, 
     return 2.0 * h / (kp - km)
 
 
+def viscous_kept(k: FloatArray, cg: FloatArray, nu: float, x: float) -> FloatArray:
+    """Amplitude a linear component keeps after x metres in a fluid of kinematic viscosity nu:
+    exp(-2 nu k^2 x / c_g), Lamb's temporal decay 2 nu k^2 carried at the group velocity (the
+    bed's boundary layer left out). docs/validation.md ("Test 2 at dp 0.02, band by band")
+    measures the SPH flume against it."""
+    return np.exp(-2.0 * nu * np.asarray(k) ** 2 * x / np.asarray(cg))
+
+
+def viscous_summary(f: FloatArray, amplitude: FloatArray, kept: FloatArray, nu: float,
+                    x: float) -> dict[str, Any]:
+    """What the viscosity leaves of a set of components at x: the rms kept (sqrt(sum a^2 kept^2 /
+    sum a^2)) and the lowest frequency that keeps less than half its amplitude (None: none)."""
+    a2 = np.asarray(amplitude) ** 2
+    half = np.asarray(f)[np.asarray(kept) < 0.5]
+    return {"nu_m2ps": nu, "at_x_m": x, "rms_kept": float(np.sqrt(np.sum(a2 * kept**2) / np.sum(a2))),
+            "f_half_hz": float(half.min()) if half.size else None}
+
+
 def _char_wave(wave: WaveSpec) -> tuple[float, float, str]:
     """(period, height, label) of the characteristic wave."""
     if wave.kind == "regular":
@@ -63,7 +85,7 @@ def _char_wave(wave: WaveSpec) -> tuple[float, float, str]:
 def inspect_case(wave: WaveSpec, current: CurrentSpec, depth: float, g: float = 9.81, *,
                  dp: float | None = None, domain_length: float | None = None,
                  damping_length: float | None = None, duration: float | None = None,
-                 n_layers: int = 8) -> dict[str, Any]:
+                 n_layers: int = 8, nu: float | None = None) -> dict[str, Any]:
     """The inspect dict: inputs, characteristic wave, recommendations, particles, warnings and every
     component. Raises the theory's errors (blocking, critical layer, bad spectrum) like build_field."""
     field = build_field(wave, current, depth, g)
@@ -128,6 +150,17 @@ def inspect_case(wave: WaveSpec, current: CurrentSpec, depth: float, g: float = 
         if damping_length is not None and damping_length < 0.95 * recommended["damping_length_m"]:
             warnings.append(f"damping zone {damping_length} m shorter than the recommended "
                             f"{recommended['damping_length_m']:.3g} m")
+        if nu is not None and nu > 0.0 and domain_length:
+            x_mid = 0.5 * domain_length  # where the paper's gauges are
+            visc = viscous_summary(comps.f, comps.amplitude, viscous_kept(comps.k, cg_all, nu, x_mid),
+                                   nu, x_mid)
+            out["numerical_viscosity"] = visc
+            if visc["rms_kept"] < VISCOUS_RMS_WARN:
+                warnings.append(
+                    f"numerical viscosity nu = {nu:.3g} m^2/s: at mid-domain (x = {x_mid:.3g} m) the "
+                    f"components keep {visc['rms_kept']:.0%} of their rms, those above "
+                    f"{visc['f_half_hz']:.3g} Hz less than half their amplitude (an estimate: finer dp "
+                    f"or lower alpha or c0 keep more)")
         out["components"] = [
             {"f_hz": float(comps.f[i]), "omega_radps": float(comps.omega[i]), "amplitude_m": float(comps.amplitude[i]),
              "phase_rad": float(comps.phase[i]), "k_radpm": float(comps.k[i]), "L_m": float(2 * math.pi / comps.k[i]),
@@ -187,6 +220,11 @@ def format_inspect(info: dict[str, Any], components: bool = False) -> str:
     rec = info.get("recommended") or {}
     if rec:
         lines.append(f"recommended: domain {rec['domain_length_m']:.3g} m, damping zone {rec['damping_length_m']:.3g} m")
+    visc = info.get("numerical_viscosity")
+    if visc:
+        half = "none" if visc["f_half_hz"] is None else f"{visc['f_half_hz']:.4g} Hz"
+        lines.append(f"numerical viscosity: nu = {visc['nu_m2ps']:.3g} m^2/s; at x = {visc['at_x_m']:.4g} m "
+                     f"the components keep {visc['rms_kept']:.3f} of their rms; below half amplitude from {half}")
     part = info.get("particles")
     if part:
         lines.append("particles: " + ", ".join(f"{k} = {v:.4g}" for k, v in part.items()))
