@@ -14,11 +14,18 @@ a wave case, and over the case's window (meta.json's protocol.eta_window) prints
 2. Eq. 33's RMSE(eta) (RMSE over the max |eta_theory| of the window) with both series low-passed
    at each cut-off: how much of the error sits above it.
 
+--along CASE_DIR GAUGES.csv (a gauge CSV of `postproc gauges CASE_DIR --eta X1 X2 ...`, several
+x) instead follows each band down the flume: the complex gain H(x) of the measured band over the
+theory's (from their analytic signals), its decay rate per metre (least squares of ln|H| on x)
+beside the viscous one 2 nu k^2 / c_g, and the reflection R from fitting H(x) e^{delta x} =
+c + r e^{2ikx} (a partially standing wave modulates |H| with period L/2), R = |r/c|.
+
 Both series are band-passed by a 4th-order Butterworth filter (low-passed by a 12th-order one)
 run forwards and backwards over the whole record (scipy.signal.sosfiltfilt), before the window
 is cut.
 
   .venv/bin/python scripts/eta_bands.py COMPARE_DIR --alpha 0.01 --c0 109.6 [--out bands.csv]
+  .venv/bin/python scripts/eta_bands.py --along CASE_DIR GAUGES.csv --window 12 30 --alpha 0.01 --c0 109.6
 """
 from __future__ import annotations
 
@@ -30,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.signal import butter, sosfiltfilt
+from scipy.signal import butter, hilbert, sosfiltfilt
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT / "gencase")]
@@ -106,6 +113,50 @@ def rmse_below(t: np.ndarray, eta: np.ndarray, theory: np.ndarray, window: tuple
     return float(np.sqrt(np.mean((eta[m] - theory[m]) ** 2)) / np.max(np.abs(theory[m])))
 
 
+@dataclass(frozen=True)
+class AlongBand:
+    f_lo: float
+    f_hi: float
+    x: np.ndarray        # gauge positions [m]
+    gain: np.ndarray     # |H(x)|, measured band over the theory's
+    decay: float         # measured decay rate of |H| [1/m]
+    viscous_decay: float  # 2 nu k^2 / c_g at the band centre [1/m]
+    reflection: float    # R of H(x) e^{decay x} = c + r e^{2ikx}
+
+
+def along(t: np.ndarray, series: dict[float, np.ndarray], theory, window: tuple[float, float],
+          edges: list[float], depth: float, nu: float) -> list[AlongBand]:
+    """Each band followed down the flume (module docstring); series: x -> measured eta(t),
+    theory(x, t) -> eta."""
+    fs = 1.0 / float(np.median(np.diff(t)))
+    m = (t >= window[0]) & (t <= window[1])
+    xs = np.array(sorted(series))
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        h = []
+        for x in xs:
+            e = series[x] - series[x][m].mean()
+            ea = hilbert(band_pass(e, fs, lo, hi))[m]
+            ta = hilbert(band_pass(theory(x, t), fs, lo, hi))[m]
+            h.append(np.sum(ea * np.conj(ta)) / np.sum(np.abs(ta) ** 2))
+        h = np.array(h)
+        fc = 0.5 * (lo + hi)
+        k = float(k_linear(2 * np.pi * fc, depth))
+        decay = -float(np.polyfit(xs, np.log(np.abs(h)), 1)[0])
+        a = np.stack([np.ones_like(xs), np.exp(2j * k * xs)], axis=1).astype(complex)
+        (c, r), *_ = np.linalg.lstsq(a, h * np.exp(decay * xs), rcond=None)
+        out.append(AlongBand(lo, hi, xs, np.abs(h), decay, nu * decay_per_nu(fc, 1.0, depth),
+                             float(abs(r) / abs(c))))
+    return out
+
+
+def gauge_columns(gauges: pd.DataFrame, path: Path) -> dict[float, np.ndarray]:
+    cols = {float(c[len("eta:x"):]): gauges[c].to_numpy() for c in gauges.columns if c.startswith("eta:x")}
+    if len(cols) < 3:
+        raise ValueError(f"{path}: --along needs eta columns at 3 or more x (postproc gauges --eta X ...)")
+    return cols
+
+
 def peak_frequency(case_dir: Path) -> float:
     waves = json.loads((case_dir / "case.json").read_text())["waves"]
     if waves.get("tp", 0) > 0:
@@ -115,7 +166,10 @@ def peak_frequency(case_dir: Path) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("compare_dir", type=Path, help="folder with eta_series.csv and meta.json (postproc compare)")
+    p.add_argument("compare_dir", type=Path, nargs="?",
+                   help="folder with eta_series.csv and meta.json (postproc compare)")
+    p.add_argument("--along", type=Path, nargs=2, metavar=("CASE_DIR", "GAUGES_CSV"),
+                   help="follow the bands down the flume from a gauge CSV with several x (needs --window)")
     p.add_argument("--alpha", type=float, required=True, help="artificial viscosity alpha of the run")
     p.add_argument("--c0", type=float, required=True, help="speed of sound of the run [m/s]")
     p.add_argument("--fp", type=float, help="peak frequency [Hz] (default: 1/tp of CASE_DIR/case.json)")
@@ -124,6 +178,10 @@ def main(argv: list[str] | None = None) -> int:
                    help="time window [s] (default: meta.json's protocol.eta_window)")
     p.add_argument("--out", type=Path, help="also write the band table as CSV")
     a = p.parse_args(argv)
+    if a.along:
+        return main_along(a, p)
+    if a.compare_dir is None:
+        p.error("give COMPARE_DIR or --along CASE_DIR GAUGES_CSV")
 
     meta = json.loads((a.compare_dir / "meta.json").read_text())
     s = pd.read_csv(a.compare_dir / "eta_series.csv")
@@ -146,6 +204,30 @@ def main(argv: list[str] | None = None) -> int:
     print(f"none,{rmse_below(t, eta, th, window, None):.4f}")
     for c in CUTOFFS_OVER_FP:
         print(f"{c:g},{rmse_below(t, eta, th, window, c * fp):.4f}")
+    return 0
+
+
+def main_along(a: argparse.Namespace, p: argparse.ArgumentParser) -> int:
+    sys.path[:0] = [str(ROOT / "postproc")]
+    from postproc.reference import load_reference
+
+    case_dir, gpath = a.along
+    if not a.window:
+        p.error("--along needs --window T0 T1")
+    doc = json.loads((case_dir / "case.json").read_text())
+    depth, h = float(doc["flume"]["depth"]), float(doc["derived"]["h"])
+    fp = a.fp if a.fp else peak_frequency(case_dir)
+    nu = a.alpha * h * a.c0 / 8.0
+    g = pd.read_csv(gpath)
+    ref = load_reference(case_dir)
+    rows = along(g["time"].to_numpy(), gauge_columns(g, gpath), ref.eta, tuple(a.window),
+                 [e * fp for e in BANDS_OVER_FP], depth, nu)
+    print(f"# {doc['case_name']}: window {a.window[0]:g}-{a.window[1]:g} s, f_p = {fp:.4g} Hz, "
+          f"nu = alpha h c0/8 = {nu:.3g} m^2/s; gain |H| at x = " + " ".join(f"{x:g}" for x in rows[0].x))
+    print("f_lo_hz,f_hi_hz,decay_per_m,viscous_decay_per_m,reflection,gain")
+    for b in rows:
+        print(f"{b.f_lo:.3f},{b.f_hi:.3f},{b.decay:.4f},{b.viscous_decay:.4f},{b.reflection:.3f},"
+              + " ".join(f"{v:.2f}" for v in b.gain))
     return 0
 
 

@@ -66,3 +66,25 @@ def test_the_cli_reads_a_compare_folder(tmp_path, capsys):
     table = pd.read_csv(tmp_path / "bands.csv")
     assert len(table) == len(B.BANDS_OVER_FP) - 1
     assert set(table.columns) >= {"f_lo", "f_hi", "kept", "viscous_kept", "nu_fit"}
+
+
+def test_along_recovers_the_decay_and_the_reflection_of_a_partially_standing_wave():
+    from gencase.theory.dispersion import k_linear
+    f, depth, decay, refl = 0.45, 1.5, 0.03, 0.2
+    om = 2 * np.pi * f
+    k = float(k_linear(om, depth))
+    t = np.arange(0.0, 80.0, 0.05)
+    xs = np.arange(0.5, 12.0, 0.5)
+
+    def theory(x, tt):
+        return 0.02 * np.cos(k * x - om * tt)
+
+    measured = {float(x): np.exp(-decay * x) * (theory(x, t) + refl * 0.02 * np.cos(-k * x - om * t + 0.7))
+                for x in xs}
+    (row,) = B.along(t, measured, theory, (20.0, 70.0), [0.4, 0.5], depth, nu=0.001)
+    assert row.decay == pytest.approx(decay, abs=0.004)
+    assert row.reflection == pytest.approx(refl, abs=0.03)
+    assert row.viscous_decay == pytest.approx(0.001 * B.decay_per_nu(f, 1.0, depth))
+    # a progressive wave: no reflection
+    plain = {float(x): np.exp(-decay * x) * theory(x, t) for x in xs}
+    assert B.along(t, plain, theory, (20.0, 70.0), [0.4, 0.5], depth, nu=0.001)[0].reflection < 0.01
