@@ -43,6 +43,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT / "gencase")]
 
 from gencase.theory.dispersion import group_velocity, k_linear  # noqa: E402
+from gencase.theory.report import artificial_viscosity_nu, viscous_decay_rate  # noqa: E402
 
 # Band edges in units of the peak frequency when the case gives none: the spectrum's default
 # band [0.5, 3] f_p (docs/theory.md), split where the viscous decay changes fastest.
@@ -66,7 +67,7 @@ def decay_per_nu(f: float, x: float, depth: float, g: float = 9.81) -> float:
     per unit kinematic viscosity (Lamb's 2 nu k^2 in time, carried at the group velocity)."""
     omega = 2 * np.pi * f
     k = float(k_linear(omega, depth, g))
-    return float(2 * k * k * x / group_velocity(k, omega, depth))
+    return float(x * viscous_decay_rate(k, group_velocity(k, omega, depth)))
 
 
 def viscous_kept(f: float, x: float, depth: float, nu: float) -> float:
@@ -188,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     fp = a.fp if a.fp else peak_frequency(a.case_dir or a.compare_dir)
     x, depth = float(meta["protocol"]["eta_x"]), float(meta["depth"])
     window = tuple(a.window) if a.window else tuple(meta["protocol"]["eta_window"])
-    nu = a.alpha * float(meta["h"]) * a.c0 / 8.0
+    nu = artificial_viscosity_nu(a.alpha, float(meta["h"]), a.c0)
     t, eta, th = (s[c].to_numpy() for c in ("time", "eta", "eta_theory"))
 
     rows = bands(t, eta, th, window, [e * fp for e in BANDS_OVER_FP], x, depth, nu)
@@ -217,7 +218,7 @@ def main_along(a: argparse.Namespace, p: argparse.ArgumentParser) -> int:
     doc = json.loads((case_dir / "case.json").read_text())
     depth, h = float(doc["flume"]["depth"]), float(doc["derived"]["h"])
     fp = a.fp if a.fp else peak_frequency(case_dir)
-    nu = a.alpha * h * a.c0 / 8.0
+    nu = artificial_viscosity_nu(a.alpha, h, a.c0)
     g = pd.read_csv(gpath)
     ref = load_reference(case_dir)
     rows = along(g["time"].to_numpy(), gauge_columns(g, gpath), ref.eta, tuple(a.window),

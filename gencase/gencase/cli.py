@@ -105,8 +105,7 @@ def cmd_inspect(args: argparse.Namespace) -> int:
             cfg.waves, cfg.current, res.still_water_level, cfg.constants.g,
             dp=cfg.particles.dp, domain_length=domain_length, damping_length=damping_length,
             duration=cfg.run.t_end, n_layers=cfg.open_boundary.buffer_layers,
-            # the artificial viscosity's shear viscosity in 2-D (Monaghan 1992)
-            nu=cfg.physics.visc_alpha * res.h * res.c0 / 8.0,
+            nu=report.artificial_viscosity_nu(cfg.physics.visc_alpha, res.h, res.c0),
         )
     except ValueError as e:  # theory errors: blocking, critical layer, bad spectrum
         key = "waves" if cfg.waves.kind != "none" else "current"

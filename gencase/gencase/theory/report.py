@@ -22,7 +22,7 @@ import math
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import dispersion
 from .currents import CurrentProfile
@@ -55,12 +55,23 @@ def group_velocities(omega: FloatArray, k: FloatArray, profile: CurrentProfile, 
     return 2.0 * h / (kp - km)
 
 
-def viscous_kept(k: FloatArray, cg: FloatArray, nu: float, x: float) -> FloatArray:
+def artificial_viscosity_nu(alpha: float, h: float, c0: float) -> float:
+    """Shear viscosity of the artificial viscosity in 2-D, alpha h c0 / 8 (Monaghan 1992)."""
+    return alpha * h * c0 / 8.0
+
+
+def viscous_decay_rate(k: ArrayLike, cg: ArrayLike) -> FloatArray:
+    """2 k^2 / c_g [1/m per m^2/s]: the spatial decay rate of a linear wave's amplitude per unit
+    kinematic viscosity, Lamb's temporal decay 2 nu k^2 carried at the group velocity (the bed's
+    boundary layer left out)."""
+    return 2.0 * np.asarray(k, dtype=float) ** 2 / np.asarray(cg, dtype=float)
+
+
+def viscous_kept(k: ArrayLike, cg: ArrayLike, nu: float, x: float) -> FloatArray:
     """Amplitude a linear component keeps after x metres in a fluid of kinematic viscosity nu:
-    exp(-2 nu k^2 x / c_g), Lamb's temporal decay 2 nu k^2 carried at the group velocity (the
-    bed's boundary layer left out). docs/validation.md ("Test 2 at dp 0.02, band by band")
-    measures the SPH flume against it."""
-    return np.exp(-2.0 * nu * np.asarray(k) ** 2 * x / np.asarray(cg))
+    exp(-nu x 2 k^2 / c_g). docs/validation.md ("Test 2 at dp 0.02, band by band") measures the
+    SPH flume against it."""
+    return np.exp(-nu * x * viscous_decay_rate(k, cg))
 
 
 def viscous_summary(f: FloatArray, amplitude: FloatArray, kept: FloatArray, nu: float,
