@@ -27,16 +27,12 @@ import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT / "postproc")]
+sys.path[:0] = [str(ROOT / "gencase"), str(ROOT / "postproc")]
 
+from gencase.theory.report import artificial_viscosity_nu  # noqa: E402
 from postproc.runconf import read_run_conf  # noqa: E402
 
 BEDS = ("free-slip", "no-slip")
-
-
-def artificial_viscosity(alpha: float, h: float, c0: float) -> float:
-    """Kinematic viscosity of Monaghan's artificial viscosity in 2-D: nu = alpha h c0 / 8."""
-    return alpha * h * c0 / 8.0
 
 
 def relax(u0: np.ndarray, depth: float, nu: float, times: list[float], bed: str) -> list[np.ndarray]:
@@ -103,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"{case / 'run.conf'}: the case has no current (current_file = none)")
         zc, uc = read_current(case / current_file)
         depth = conf.get_float("still_water_level")
-        nu = args.nu if args.nu is not None else artificial_viscosity(
+        nu = args.nu if args.nu is not None else artificial_viscosity_nu(
             conf.get_float("visc_alpha"), conf.get_float("h"), conf.get_float("c0"))
     except (OSError, ValueError) as e:
         print(f"current_relax: {e}", file=sys.stderr)

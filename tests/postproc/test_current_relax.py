@@ -15,10 +15,6 @@ Z = (np.arange(N) + 0.5) * D / N
 LINEAR = US * Z / D  # paper's linear shear (Eq. 25's U_c), bed at z = 0
 
 
-def test_artificial_viscosity_is_alpha_h_c0_over_8():
-    assert R.artificial_viscosity(0.01, 0.0424, 109.6) == pytest.approx(0.01 * 0.0424 * 109.6 / 8)
-
-
 @pytest.mark.parametrize("bed", R.BEDS)
 def test_flux_is_held(bed):
     (u,) = R.relax(LINEAR, D, 5e-3, [20.0], bed)

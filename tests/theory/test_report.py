@@ -5,7 +5,7 @@ import math
 import pytest
 
 from gencase.theory import CurrentSpec, WaveSpec
-from gencase.theory.report import format_inspect, inspect_case
+from gencase.theory.report import artificial_viscosity_nu, format_inspect, inspect_case
 
 
 def test_regular_case_quantities():
@@ -68,3 +68,9 @@ def test_numerical_viscosity_warns_when_the_spectrum_loses_its_short_components(
     assert calm["numerical_viscosity"]["rms_kept"] > 0.97
     assert not any("numerical viscosity" in m for m in calm["warnings"])
     assert "numerical_viscosity" not in inspect_case(w, CurrentSpec(), 1.5, dp=0.02, domain_length=12)
+
+
+def test_artificial_viscosity_is_alpha_h_c0_over_8():
+    """Monaghan's 2-D estimate, the one formula gencase inspect, eta_bands and current_relax use."""
+    assert artificial_viscosity_nu(0.01, 0.0424, 109.6) == pytest.approx(0.01 * 0.0424 * 109.6 / 8, rel=1e-15)
+    assert artificial_viscosity_nu(0.02, 0.0424, 109.6) == pytest.approx(2 * artificial_viscosity_nu(0.01, 0.0424, 109.6))
