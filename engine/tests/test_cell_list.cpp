@@ -112,6 +112,46 @@ TEST(CellList, StableCountingSortKeepsOrderWithinCells) {
   EXPECT_EQ(cl.cell_start()[1], 3u);  // cell 0 holds 3 particles
 }
 
+// After the reorder by cell the view hands out no order array (order = nullptr: slot k is particle
+// k); the gathers then visit the same candidates, in the same sequence, as through an explicit
+// identity array, and build() brings the array back.
+TEST(CellList, IdentityOrderViewVisitsTheSameCandidates) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.0, 2.0), uz(0.0, 0.8);
+  std::vector<double> x(600), z(600);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = ux(rng), z[i] = uz(rng);
+  for (int reach = 1; reach <= kMaxCellReach; ++reach) {
+    SCOPED_TRACE("cell reach " + std::to_string(reach));
+    CellList cl;
+    cl.configure_support(-0.1, 2.1, -0.1, 0.9, 0.1, reach);
+    cl.build(x.data(), z.data(), x.size());
+    ASSERT_NE(cl.view().order, nullptr);
+    std::vector<double> xs(x.size()), zs(z.size());
+    for (std::size_t k = 0; k < x.size(); ++k) xs[k] = x[cl.order()[k]], zs[k] = z[cl.order()[k]];
+    cl.build(xs.data(), zs.data(), xs.size());
+    CellGridView explicit_view = cl.view();  // the sorted state's order: the identity, as an array
+    std::vector<std::uint32_t> ident(xs.size());
+    for (std::size_t k = 0; k < ident.size(); ++k) ident[k] = static_cast<std::uint32_t>(k);
+    ASSERT_EQ(cl.order(), ident);
+    cl.set_identity_order();
+    const CellGridView v = cl.view();
+    EXPECT_EQ(v.order, nullptr);
+    EXPECT_EQ(v.slot(5), 5u);
+    explicit_view.order = ident.data();
+    std::size_t visits = 0;
+    for (std::size_t a = 0; a < xs.size(); a += 7) {
+      std::vector<std::uint32_t> seq_null, seq_arr;
+      v.for_each_candidate(xs[a], zs[a], [&](std::uint32_t b) { seq_null.push_back(b); });
+      explicit_view.for_each_candidate(xs[a], zs[a], [&](std::uint32_t b) { seq_arr.push_back(b); });
+      EXPECT_EQ(seq_null, seq_arr);
+      visits += seq_null.size();
+    }
+    EXPECT_GT(visits, 1000u);
+    cl.build(xs.data(), zs.data(), xs.size());
+    EXPECT_NE(cl.view().order, nullptr);
+  }
+}
+
 // One neighbour list per step (docs/engine.md "Step structure"): the corrector gathers over the
 // list of t^n at the half-step positions. A pair that list misses came from beyond the stencil
 // (r^n >= the cell side 2h(1 + 1e-6)) to within 2h, so r >= 2h - 2 delta with delta the largest

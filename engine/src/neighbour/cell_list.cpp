@@ -44,13 +44,14 @@ CellGridView CellList::view() const {
   v.ncz = ncz_;
   v.reach = reach_;
   v.cell_start = start_.data();
-  v.order = order_.data();
+  v.order = identity_ ? nullptr : order_.data();
   return v;
 }
 
 void CellList::build(const double* x, const double* z, std::size_t n) {
   cell_of_.resize(n);
   order_.resize(n);
+  identity_ = false;
   const CellGridView v = view();
   const long long nn = static_cast<long long>(n);
 #pragma omp parallel for schedule(static)
@@ -67,6 +68,7 @@ void CellList::build(const double* x, const double* z, std::size_t n) {
 
 void CellList::set_identity_order() {
   for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<std::uint32_t>(i);
+  identity_ = true;
 }
 
 }  // namespace wcf

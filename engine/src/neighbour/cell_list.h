@@ -53,7 +53,12 @@ struct CellGridView {
   int ncx = 1, ncz = 1;
   int reach = 1;                              // stencil half-width in cells
   const std::uint32_t* cell_start = nullptr;  // ncx*ncz + 1 entries
-  const std::uint32_t* order = nullptr;       // sorted slot -> particle index
+  // sorted slot -> particle index; nullptr when the particles are stored in cell order (the
+  // order is the identity: both backends after their reorder), which saves the gathers a
+  // dependent load per candidate
+  const std::uint32_t* order = nullptr;
+
+  WCF_HD std::uint32_t slot(std::uint32_t k) const { return order ? order[k] : k; }
 
   WCF_HD void cell_of(double x, double z, int& cx, int& cz) const {
     double fx = (x - xmin) * inv_cell;
@@ -92,7 +97,7 @@ struct CellGridView {
     for (int row = z0; row <= z1; ++row) {
       const std::uint32_t begin = cell_start[row * ncx + x0];
       const std::uint32_t end = cell_start[row * ncx + x1 + 1];
-      for (std::uint32_t k = begin; k < end; ++k) f(order[k]);
+      for (std::uint32_t k = begin; k < end; ++k) f(slot(k));
     }
   }
 };
@@ -109,7 +114,8 @@ class CellList {
   // Bin n particles (counting sort, stable: equal cells keep their index order).
   void build(const double* x, const double* z, std::size_t n);
 
-  // After the caller reordered its arrays by order(): make the order the identity.
+  // After the caller reordered its arrays by order(): make the order the identity (view() then
+  // hands out order = nullptr, until the next build()).
   void set_identity_order();
 
   CellGridView view() const;
@@ -125,6 +131,7 @@ class CellList {
  private:
   double xmin_ = 0, zmin_ = 0, cell_ = 1, inv_cell_ = 1;
   int ncx_ = 1, ncz_ = 1, reach_ = 1;
+  bool identity_ = false;
   std::vector<std::uint32_t> cell_of_;  // per particle
   std::vector<std::uint32_t> start_;    // per cell, +1
   std::vector<std::uint32_t> fill_;     // scratch

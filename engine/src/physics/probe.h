@@ -164,7 +164,7 @@ WCF_HD inline bool probe_column_extent_rows(const ProbeCloud& c, double x, doubl
     const std::uint32_t begin = g.cell_start[row * g.ncx + x0];
     const std::uint32_t end = g.cell_start[row * g.ncx + x1 + 1];
     for (std::uint32_t s = begin; s < end; ++s) {
-      const std::uint32_t b = g.order[s];
+      const std::uint32_t b = g.slot(s);
       if (c.type[b] != kFluid || !(fabs(c.x[b] - x) < two_h)) continue;
       if (!any || c.z[b] < zlo) zlo = c.z[b];
       if (!any || c.z[b] > zhi) zhi = c.z[b];

@@ -473,7 +473,7 @@ __device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double
     const std::uint32_t pos = j + q * kGhostHelpers;
     if (pos < held) {
       GhostTerm t{0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f};  // (written only where ok)
-      const bool ok = ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t);
+      const bool ok = ghost_node_term(xg, zg, G.slot(c.at(pos)), P, ph, accept, t);
       sh.ok[pos][l] = ok ? 1 : 0;
       sh.v[kVol][pos][l] = t.vol;
       sh.v[kDev][pos][l] = t.dev;
@@ -497,7 +497,7 @@ __device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double
     }
     for (std::uint32_t pos = held; pos < c.total; ++pos) {
       GhostTerm t;
-      if (!ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t)) continue;
+      if (!ghost_node_term(xg, zg, G.slot(c.at(pos)), P, ph, accept, t)) continue;
       const float vp = t.vol * ghost_term_value(t, wi);
       acc += (fi < 0 ? 1.f : ghost_term_value(t, fi)) * vp;
     }
@@ -507,7 +507,7 @@ __device__ inline MdbcSums split_ghost_sums(GhostTerms<kPB>& sh, bool on, double
     for (std::uint32_t pos = 0; pos < held; ++pos) n += sh.ok[pos][l];
     for (std::uint32_t pos = held; pos < c.total; ++pos) {
       GhostTerm t;
-      if (ghost_node_term(xg, zg, G.order[c.at(pos)], P, ph, accept, t)) ++n;
+      if (ghost_node_term(xg, zg, G.slot(c.at(pos)), P, ph, accept, t)) ++n;
     }
     sh.n[l] = n;
   }
@@ -2089,7 +2089,7 @@ class SolverCuda final : public Solver {
     }
     // ---- predictor: forces at t^n on the sorted state (order = identity)
     const ParticleView P1 = saved_view();
-    const CellGridView G1 = grid(start1_.ptr, ident_.ptr);
+    const CellGridView G1 = grid(start1_.ptr, nullptr);  // cell order: no order array
     if (obc_) {
       if (absorbing_) {  // levels at t^n after the life cycle; corrections for this step
         strip_kernel<<<grid_of(n_, kStripBlock), kStripBlock, 0, s>>>(
