@@ -73,6 +73,7 @@ TEST(CudaLoop, ParityWithCpu) {
     DiffusionKind ddt;
     int gather;  // GPU gather: 3 = row split, 1 = one thread per particle (both are tested)
     int reach;   // cell reach of both backends (4 is both backends' default)
+    int packed = 0;  // GPU neighbour loads: 0 the default, 2 packed records (CudaOptions::packed)
   };
   const Combo combos[] = {// the 3-row split and the plain gather over the 3 x 3 stencil of 2h cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 1},
@@ -87,7 +88,10 @@ TEST(CudaLoop, ParityWithCpu) {
                           // stencil of h/2 cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 4},
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 4}};
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 4},
+                          // the packed neighbour records, in both gather layouts
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4, 2},
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 1, 2}};
   const int steps = 50;
   for (const Combo& k : combos) {
     test::TankGeometry g;
@@ -97,6 +101,7 @@ TEST(CudaLoop, ParityWithCpu) {
     auto cpu = make_cpu_solver(c, init);
     cuda::CudaOptions opt;
     opt.gather = k.gather;
+    opt.packed = k.packed;
     auto gpu = cuda::make_cuda_solver(c, init, opt);
     double dt_rel = 0, pairs_rel = 0;
     for (int s = 0; s < steps; ++s) {
@@ -110,9 +115,9 @@ TEST(CudaLoop, ParityWithCpu) {
     EXPECT_EQ(gpu->step_count(), cpu->step_count());
     EXPECT_NEAR(gpu->time(), cpu->time(), 1e-5 * cpu->time());
     const FieldDiff d = compare(cpu->particles(), gpu->particles());
-    std::printf("[cuda parity] eos %d bc %d ddt %d gather %d reach %d, %d steps, %zu particles: max |dx| "
+    std::printf("[cuda parity] eos %d bc %d ddt %d gather %d reach %d packed %d, %d steps, %zu particles: max |dx| "
                 "%.3g m, |dv| %.3g m/s, |drho| fluid %.3g boundary %.3g kg/m^3, dt rel %.3g, pairs rel %.3g\n",
-                int(k.eos), int(k.bc), int(k.ddt), k.gather, k.reach, steps, init.size(), d.pos, d.vel, d.rho_fluid,
+                int(k.eos), int(k.bc), int(k.ddt), k.gather, k.reach, k.packed, steps, init.size(), d.pos, d.vel, d.rho_fluid,
                 d.rho_boundary, dt_rel, pairs_rel);
     EXPECT_EQ(d.missing, 0u);
     EXPECT_LT(d.pos, 1e-6);
@@ -131,6 +136,45 @@ TEST(CudaLoop, ParityWithCpu) {
 
 // The driver's mode (batches of steps up to each output time, records read back once) gives
 // exactly the states and steps of one step per call: the same graph runs either way.
+// The packed neighbour records (CudaOptions::packed = 2) hold the same values as the SoA arrays
+// and feed the same arithmetic in the same order: the runs are bit for bit the same, in both
+// gather layouts, with mDBC (whose densities are written before the pack) and with DBC.
+TEST(CudaLoop, PackedGatherIsBitIdentical) {
+  SKIP_WITHOUT_DEVICE();
+  struct Combo {
+    EosKind eos;
+    BoundaryKind bc;
+    int gather, reach;
+  };
+  const Combo combos[] = {{EosKind::morris, BoundaryKind::mdbc, 1, 4},
+                          {EosKind::morris, BoundaryKind::mdbc, 3, 1},
+                          {EosKind::tait, BoundaryKind::dbc, 1, 2}};
+  for (const Combo& k : combos) {
+    test::TankGeometry g;
+    RunConfig c = test::tank_config(g, k.eos, k.bc);
+    c.cell_reach = k.reach;
+    const ParticleSet init = test::stirred_tank(c, g, 5);
+    cuda::CudaOptions soa, packed;
+    soa.gather = packed.gather = k.gather;
+    soa.packed = 1;
+    packed.packed = 2;
+    auto a = cuda::make_cuda_solver(c, init, soa);
+    auto b = cuda::make_cuda_solver(c, init, packed);
+    for (int s = 0; s < 40; ++s) {
+      const StepReport ra = a->step(1.0);
+      const StepReport rb = b->step(1.0);
+      ASSERT_FALSE(ra.failed || rb.failed);
+      ASSERT_EQ(ra.dt, rb.dt) << "step " << s;
+      ASSERT_EQ(ra.pairs, rb.pairs) << "step " << s;
+    }
+    const FieldDiff d = compare(a->particles(), b->particles());
+    std::printf("[cuda packed] eos %d bc %d gather %d reach %d: max |dx| %.3g |dv| %.3g |drho| %.3g %.3g\n",
+                int(k.eos), int(k.bc), k.gather, k.reach, d.pos, d.vel, d.rho_fluid, d.rho_boundary);
+    EXPECT_EQ(d.missing, 0u);
+    EXPECT_EQ(d.pos + d.vel + d.rho_fluid + d.rho_boundary, 0.0);
+  }
+}
+
 TEST(CudaLoop, LookaheadEqualsOneStepMode) {
   SKIP_WITHOUT_DEVICE();
   test::TankGeometry g;

@@ -15,6 +15,15 @@
 
 namespace wcf {
 
+// What the force gathers read of a neighbour, packed (16-byte records: one vector load each).
+struct alignas(16) NeighbourPos {
+  double x, z;
+};
+struct alignas(16) NeighbourState {
+  float vx, vz, rho_dev;
+  std::uint32_t type;
+};
+
 // Raw SoA pointers to the state a force evaluation reads.
 struct ParticleView {
   const std::uint8_t* type;
@@ -28,6 +37,27 @@ struct ParticleView {
                    // only where the EOS is not cheap to evaluate: EosMorris::kCheapFromDev)
   const float* gx;
   const float* gz;
+  // Optional packed copies of (x, z) and (vx, vz, rho_dev, type), slot by slot, for the force
+  // gathers' neighbour loads (interact_fluid, interact_boundary_dbc): the CUDA backend packs
+  // them before each gather (CudaOptions::packed); nullptr (the CPU): the SoA arrays above.
+  // Same values either way, so the same arithmetic.
+  const NeighbourPos* pos = nullptr;
+  const NeighbourState* nb = nullptr;
+
+  WCF_HD void position(std::uint32_t b, double& xb, double& zb) const {
+    if (pos) {
+      const NeighbourPos q = pos[b];
+      xb = q.x;
+      zb = q.z;
+    } else {
+      xb = x[b];
+      zb = z[b];
+    }
+  }
+  WCF_HD NeighbourState state(std::uint32_t b) const {
+    if (nb) return nb[b];
+    return NeighbourState{vx[b], vz[b], rho_dev[b], type[b]};
+  }
 };
 
 struct InteractionResult {
@@ -54,16 +84,19 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
   std::uint32_t pairs = 0;
   G.for_each_candidate(xa, za, [&](std::uint32_t b) {
     if (b == a) return;
-    const float dx = static_cast<float>(xa - P.x[b]);
-    const float dz = static_cast<float>(za - P.z[b]);
+    double xb, zb;
+    P.position(b, xb, zb);
+    const float dx = static_cast<float>(xa - xb);
+    const float dz = static_cast<float>(za - zb);
     const float r2 = dx * dx + dz * dz;
     if (r2 >= support2) return;
     ++pairs;
-    const std::uint8_t tb = P.type[b];
+    const NeighbourState nb = P.state(b);
+    const std::uint8_t tb = static_cast<std::uint8_t>(nb.type);
     const float f = ph.kernel.grad_factor(sqrtf(r2));
     const float mb = ph.mass[tb];
-    const float devb = P.rho_dev[b], rhob = ph.rho0 + devb;
-    const float vr = (vxa - P.vx[b]) * dx + (vza - P.vz[b]) * dz;  // v_ab . r_ab
+    const float devb = nb.rho_dev, rhob = ph.rho0 + devb;
+    const float vr = (vxa - nb.vx) * dx + (vza - nb.vz) * dz;  // v_ab . r_ab
     const float mu = ph.visc.mu(vr, r2);
     const float amu = mu < 0.f ? -mu : mu;
     mu_max = amu > mu_max ? amu : mu_max;
@@ -106,16 +139,19 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
   float dcont = 0.f;
   std::uint32_t pairs = 0;
   G.for_each_candidate(xa, za, [&](std::uint32_t b) {
-    const std::uint8_t tb = P.type[b];
-    if (!is_fluid_like(tb)) return;
-    const float dx = static_cast<float>(xa - P.x[b]);
-    const float dz = static_cast<float>(za - P.z[b]);
+    double xb, zb;
+    P.position(b, xb, zb);
+    const float dx = static_cast<float>(xa - xb);
+    const float dz = static_cast<float>(za - zb);
     const float r2 = dx * dx + dz * dz;
     if (r2 >= support2) return;
+    const NeighbourState nb = P.state(b);
+    const std::uint8_t tb = static_cast<std::uint8_t>(nb.type);
+    if (!is_fluid_like(tb)) return;
     ++pairs;
     const float f = ph.kernel.grad_factor(sqrtf(r2));
-    const float vr = -(P.vx[b] * dx + P.vz[b] * dz);  // (0 - v_b) . r_ab
-    dcont += continuity_pair(ph.mass[tb] / (ph.rho0 + P.rho_dev[b]), vr, f);
+    const float vr = -(nb.vx * dx + nb.vz * dz);  // (0 - v_b) . r_ab
+    dcont += continuity_pair(ph.mass[tb] / (ph.rho0 + nb.rho_dev), vr, f);
   });
   InteractionResult r;
   r.drho = rhoa * dcont;

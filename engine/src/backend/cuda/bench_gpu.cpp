@@ -4,6 +4,8 @@
 //   --gather 1|3: threads per particle in the gather (default: by size, CudaOptions::gather)
 //   --ghost 1|16: threads per listed particle in the mDBC / buffer ghost-node gathers (default
 //   16, CudaOptions::ghost); the phases are printed for this layout and then for the other one
+//   --packed 1|2: the force gathers' neighbour loads from the SoA arrays (1) or from packed
+//   16-byte records (2) (default 0: CudaOptions::packed's default)
 //   --cell-reach R: neighbour-search cells of side 2h/R (default 0: the CUDA backend's default)
 // --case reads a case directory written by gencase (run.conf + particles.bin, and the inlet
 // series / current profile of an open-boundary case, e.g. the paper's test 3); --tank builds
@@ -96,7 +98,7 @@ void make_tank(double L, double d, double dp, double c0, RunConfig& c, ParticleS
   std::fprintf(stderr,
                "wcf-bench-gpu: %s\nusage: wcf-bench-gpu --case DIR | --tank LENGTH DEPTH DP "
                "[--c0 C0]  [--steps N] [--warmup N] [--profile N] [--gather 0|1|3] [--ghost 1|16] "
-               "[--cell-reach 0..4]\n",
+               "[--cell-reach 0..4] [--packed 0|1|2]\n",
                msg);
   std::exit(2);
 }
@@ -114,7 +116,7 @@ int main(int argc, char** argv) {
   std::string case_dir;
   double L = 0, d = 0, dp = 0, c0 = 0;
   long long steps = 200, warmup = 20;
-  int profile = 10, gather = 0, ghost = 0, reach = 0;
+  int profile = 10, gather = 0, ghost = 0, reach = 0, packed = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto need = [&](int k) {
@@ -143,6 +145,10 @@ int main(int argc, char** argv) {
     } else if (a == "--ghost") {
       need(1);
       ghost = static_cast<int>(number(argv[++i]));
+    } else if (a == "--packed") {
+      need(1);
+      packed = static_cast<int>(number(argv[++i]));
+      if (packed < 0 || packed > 2) usage("--packed: 0, 1 or 2");
     } else if (a == "--cell-reach") {
       need(1);
       reach = static_cast<int>(number(argv[++i]));
@@ -175,7 +181,7 @@ int main(int argc, char** argv) {
     cfg.cell_reach = reach;
     const auto cnt = ps.count_by_type();
     const cuda::BenchResult r =
-        cuda::benchmark(cfg, std::move(ps), warmup, steps, profile, gather, obc, ghost);
+        cuda::benchmark(cfg, std::move(ps), warmup, steps, profile, gather, obc, ghost, packed);
     std::printf("device: %s\n%s: %zu particles (fluid %zu, boundary %zu, inlet %zu, outlet %zu), "
                 "h = %g m, c0 = %g m/s\n",
                 r.device.c_str(), label.c_str(), r.particles, cnt[0], cnt[1], cnt[2], cnt[3],
@@ -217,11 +223,12 @@ int main(int argc, char** argv) {
     std::printf("RESULT device=\"%s\" n=%zu steps=%lld wall_s=%.6g steps_per_s=%.6g "
                 "us_per_step=%.6g ips_step=%.6g force_us=%.6g ips_force=%.6g bytes_per_particle=%.1f"
                 " phase_sum_us=%.6g gather=%d force_us_other=%.6g ghost=%d ghost_us=%.6g"
-                " ghost_us_other=%.6g cell_reach=%d\n",
+                " ghost_us_other=%.6g cell_reach=%d packed=%d\n",
                 r.device.c_str(), r.particles, r.steps, r.wall_s, r.steps_per_s,
                 1e6 / r.steps_per_s, r.interactions_per_s_step, r.force_us,
                 r.interactions_per_s_force, r.bytes_per_particle, sum, r.gather, r.force_us_other,
-                r.ghost, ghost_us, ghost_us_other, cell_reach_or(reach, kCudaDefaultCellReach));
+                r.ghost, ghost_us, ghost_us_other, cell_reach_or(reach, kCudaDefaultCellReach),
+                packed == 2 ? 2 : 1);
   } catch (const InputError& e) {
     std::fprintf(stderr, "wcf-bench-gpu: error: %s\n", e.what());
     return 2;

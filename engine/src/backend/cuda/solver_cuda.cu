@@ -559,6 +559,17 @@ __global__ void __launch_bounds__(kGhostHelpers * kPB) mdbc_split_kernel(const s
   }
 }
 
+// The force gathers' packed neighbour records (CudaOptions::packed): slot i's (x, z) and
+// (vx, vz, rho - rho0, type), copied after the last write before a gather (buffer impose, mDBC).
+__global__ void pack_kernel(std::uint32_t n, ParticleView P, NeighbourPos* pos, NeighbourState* nb,
+                            const Control* ctl) {
+  if (ctl->stop) return;
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  pos[i] = NeighbourPos{P.x[i], P.z[i]};
+  nb[i] = NeighbourState{P.vx[i], P.vz[i], P.rho_dev[i], P.type[i]};
+}
+
 // The gather (Eqs. 5, 8, 9, 10) and the step's reductions (warp shuffles, one atomic per warp).
 // obc: open boundaries on, so buffer particles (types 2, 3) get no forces (imposed motion; their
 // sound speed still enters max c, as on the CPU); off: they are ordinary fluid.
@@ -1415,6 +1426,7 @@ class SolverCuda final : public Solver {
                   : (ps_.size() < kSplitBelow && grid_.reach <= 2 ? 3 : 1);
     if (grid_.reach == 3) gather_ = 1;  // the row split covers cell reach 1, 2 and 4
     ghost_ = opt.ghost == 1 ? 1 : kGhostHelpers;
+    packed_ = opt.packed == 2;
     lim_ = guard_limits(cfg);
 
     check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "stream");
@@ -1423,6 +1435,10 @@ class SolverCuda final : public Solver {
     stat_.allocate(n_);
     tmp_.allocate(n_);
     for (auto* a : {&p_, &c_, &ax_, &az_, &drho_}) a->allocate(n_);
+    if (packed_) {
+      npos_.allocate(n_);
+      nstate_.allocate(n_);
+    }
     keys_.allocate(n_);
     skeys_.allocate(n_);
     order1_.allocate(n_);
@@ -1616,7 +1632,7 @@ class SolverCuda final : public Solver {
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc)
       launch_mdbc(P, G, cur_.rho_dev.ptr, stream_, ghost_);
-    launch_gather(P, G, stream_, gather_);
+    launch_gather(gather_view(P, stream_), G, stream_, gather_);
     check(cudaGetLastError(), "force kernels");
     check(cudaMemcpyAsync(ctl_h_, ctl_.ptr, sizeof(Control), cudaMemcpyDeviceToHost, stream_), "ctl");
     check(cudaStreamSynchronize(stream_), "force evaluation");
@@ -1870,12 +1886,13 @@ class SolverCuda final : public Solver {
     const CellGridView G = grid(start2_.ptr, order2_.ptr);
     eos_kernel<<<grid_of(n_, 256), 256, 0, stream_>>>(n_, cur_.rho_dev.ptr, p_.ptr, c_.ptr, ph_, ctl_.ptr);
     enqueue_cells(cur_.x.ptr, cur_.z.ptr, stream_);
-    launch_gather(P, G, stream_, mode);  // warm
+    const ParticleView Pg = gather_view(P, stream_);
+    launch_gather(Pg, G, stream_, mode);  // warm
     cudaEvent_t e0, e1;
     check(cudaEventCreate(&e0), "event");
     check(cudaEventCreate(&e1), "event");
     check(cudaEventRecord(e0, stream_), "event");
-    for (int i = 0; i < reps; ++i) launch_gather(P, G, stream_, mode);
+    for (int i = 0; i < reps; ++i) launch_gather(Pg, G, stream_, mode);
     check(cudaEventRecord(e1, stream_), "event");
     check(cudaMemcpyAsync(ctl_h_, ctl_.ptr, sizeof(Control), cudaMemcpyDeviceToHost, stream_), "ctl");
     check(cudaStreamSynchronize(stream_), "force timing");
@@ -1984,6 +2001,17 @@ class SolverCuda final : public Solver {
     constexpr int pb = split_pb<kRows>();
     interaction_split_kernel<Phys, pb, kRows><<<grid_of(n_, pb), kRows * pb, 0, s>>>(
         n_, P, G, ph_, ax_.ptr, az_.ptr, drho_.ptr, obc_, ctl_.ptr);
+  }
+
+  // The view a force gather reads: P itself, or with CudaOptions::packed P with its packed
+  // neighbour records, filled here from P's arrays (after the impose and mDBC writes).
+  ParticleView gather_view(const ParticleView& P, cudaStream_t s) {
+    if (!packed_) return P;
+    pack_kernel<<<grid_of(n_, 256), 256, 0, s>>>(n_, P, npos_.ptr, nstate_.ptr, ctl_.ptr);
+    ParticleView q = P;
+    q.pos = npos_.ptr;
+    q.nb = nstate_.ptr;
+    return q;
   }
 
   // The gather of one force evaluation, in the selected layout (one thread per particle, or
@@ -2106,7 +2134,7 @@ class SolverCuda final : public Solver {
       launch_mdbc(P1, G1, saved_.rho_dev.ptr, s, ghost);
       mark("mdbc 1");
     }
-    launch_gather(P1, G1, s, gather_);
+    launch_gather(gather_view(P1, s), G1, s, gather_);
     mark("forces 1");
     dt_kernel<<<1, 1, 0, s>>>(ctl, cfg_.cfl, cfg_.h, cfg_.c0, records_.ptr);
     if (obc_) obc_state_kernel<<<1, 256, 0, s>>>(obc_p_, 1, st_mid_.ptr, ctl);  // at t + dt/2
@@ -2133,7 +2161,7 @@ class SolverCuda final : public Solver {
       launch_mdbc(P2, G2, cur_.rho_dev.ptr, s, ghost);
       mark("mdbc 2");
     }
-    launch_gather(P2, G2, s, gather_);
+    launch_gather(gather_view(P2, s), G2, s, gather_);
     mark("forces 2");
     corrector_kernel<<<g256, 256, 0, s>>>(n_, S, C, stat_.type.ptr, ax_.ptr, az_.ptr, drho_.ptr,
                                           lim_, ph_, damp_, obc_ ? st_mid_.ptr : nullptr, ctl);
@@ -2281,6 +2309,9 @@ class SolverCuda final : public Solver {
   std::uint32_t n_ = 0, ncells_ = 0;
   int key_bits_ = 1;
   int gather_ = 1;  // the gather's layout: 1 (one thread per particle) or 3 (row split)
+  bool packed_ = false;  // CudaOptions::packed == 2: the gathers read npos_ / nstate_
+  DeviceArray<NeighbourPos> npos_;
+  DeviceArray<NeighbourState> nstate_;
   int ghost_ = kGhostHelpers;  // threads per listed particle in the mDBC / buffer gathers: 1 or 16
   CellGridView grid_;
   GuardLimits lim_{};
@@ -2336,7 +2367,7 @@ InteractionFields evaluate_forces(const RunConfig& cfg, const ParticleSet& ps) {
 
 BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long warmup,
                       long long steps, int profile_steps, int gather,
-                      const OpenBoundaryInputs& obc, int ghost) {
+                      const OpenBoundaryInputs& obc, int ghost, int packed) {
   RunConfig cfg = cfg_in;
   cfg.t_end = 1e30;  // no output times, no end inside the benchmark
   cfg.dt_out = 1e30;
@@ -2355,6 +2386,7 @@ BenchResult benchmark(const RunConfig& cfg_in, ParticleSet particles, long long 
     opt.lookahead = true;
     opt.max_batch = 4096;
     opt.gather = gather;
+    opt.packed = packed;
     opt.ghost = ghost;
     SolverCuda<Phys> s(cfg, std::move(particles), ph, opt, obc);
     check(cudaMemGetInfo(&free1, &total), "meminfo");

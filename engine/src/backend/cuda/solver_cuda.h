@@ -47,6 +47,12 @@ struct CudaOptions {
   // buffer_impose): 16 (the candidates' terms computed in parallel, added by one thread in the
   // one-thread loop's order: the same sums) or 1 (the one-thread loop); any other value = 16.
   int ghost = 0;
+  // The force gathers' neighbour loads: 2 (packed: before each gather one kernel copies
+  // (x, z) and (vx, vz, rho - rho0, type) of every slot into 16-byte records,
+  // ParticleView::pos / nb, so a candidate costs one vector load and a neighbour one more) or
+  // 1 (the SoA arrays: six loads per neighbour); 0 = the default (1). The same values either
+  // way: the results are bit for bit the same (test CudaLoop.PackedGatherIsBitIdentical).
+  int packed = 0;
 };
 
 // Builds the CUDA solver for the physics selected by `cfg`. Throws std::runtime_error on
@@ -98,10 +104,11 @@ struct BenchResult {
 
 // Runs `warmup` steps, then `steps` timed steps through the look-ahead path (a single batch
 // chain, no outputs), then `profile_steps` steps phase by phase, as many again with the other
-// ghost-gather layout, then times the gather kernel. gather, ghost: as CudaOptions.
+// ghost-gather layout, then times the gather kernel. gather, ghost, packed: as CudaOptions.
 BenchResult benchmark(const RunConfig& cfg, ParticleSet particles, long long warmup,
                       long long steps, int profile_steps, int gather = 0,
-                      const OpenBoundaryInputs& obc = OpenBoundaryInputs{}, int ghost = 0);
+                      const OpenBoundaryInputs& obc = OpenBoundaryInputs{}, int ghost = 0,
+                      int packed = 0);
 
 }  // namespace cuda
 }  // namespace wcf
