@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from .gauges import CALIBRATED_FRACTION
+from .gauges import CALIBRATED_FRACTION, PAPER_SETTINGS_FRACTION
 from .runconf import EosParams, KernelParams, RunConfError, read_run_conf
 from .snapshot import SnapshotError, list_snapshots, read_snapshot
 
@@ -206,7 +206,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
                       f"x = {p.x_mid} m, t in [{p.window[0]}, {p.window[1]}] s")
         print(f"wrote {out}")
         return 0
-    res = compare_case(case_dir, method=method)
+    alt = args.alt_fraction if args.alt_fraction > 0 else None
+    if alt is not None:
+        SurfaceMethod(fraction=alt)  # validates: (0, 1)
+    res = compare_case(case_dir, method=method, alt_fraction=alt)
     out.mkdir(parents=True, exist_ok=True)
     for key in ("eta_series", "vel_series", "eta_profile", "inlet_profile"):
         if key in res:
@@ -216,6 +219,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
             _write_csv(res[f"{comp}_profile"], out / f"{comp}_profile.csv")
     p = res["protocol"]
     extra = {"inlet_x": res.get("inlet_x"), "eta_level_offset_m": res["eta_level_offset_m"],
+             "alt_threshold": res.get("alt_threshold"),
+             "eta_level_offset_alt_threshold_m": res.get("eta_level_offset_alt_threshold_m"),
              "eta_profile_time": res["eta_profile"].attrs.get("time") if "eta_profile" in res else None,
              "u_profile_time": res["u_profile"].attrs.get("time") if "u_profile" in res else None,
              "w_profile_time": res["w_profile"].attrs.get("time") if "w_profile" in res else None}
@@ -225,10 +230,15 @@ def cmd_compare(args: argparse.Namespace) -> int:
              + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
                 if p.profile_x is not None else ""))
     _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz", "rmse_eta_level_removed",
-                                                  "rmse_eta_stream_function") if q in res},
+                                                  "rmse_eta_alt_threshold", "rmse_eta_stream_function")
+                              if q in res},
                   "RMSE against the case theory (Eqs. 33-35)", where
                   + f"; rmse_eta_level_removed: Eq. 33 with the window's mean level offset"
                     f" ({1e3 * res['eta_level_offset_m']:+.2f} mm) taken out (a diagnostic, no paper value)"
+                  + (f"; rmse_eta_alt_threshold: Eq. 33 with the surface read at {res['alt_threshold']} rho0"
+                     f" (level offset {1e3 * res['eta_level_offset_alt_threshold_m']:+.2f} mm; the still"
+                     " tank's unbiased threshold at the paper's depth and c0, docs/postproc.md)"
+                     if "rmse_eta_alt_threshold" in res else "")
                   + ("; rmse_eta_stream_function: Eq. 33 against the stream-function wave of the same"
                      " H and T" if "rmse_eta_stream_function" in res else ""))
     print(f"wrote {out}")
@@ -348,6 +358,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--fraction", type=float, default=CALIBRATED_FRACTION,
                    help=f"surface-gauge threshold fraction (default {CALIBRATED_FRACTION}, calibrated on "
                         "the engine's still water; 0.5 for a perfect particle lattice)")
+    c.add_argument("--alt-fraction", type=float, default=PAPER_SETTINGS_FRACTION, metavar="F",
+                   help=f"also report RMSE(eta) with the surface read at this threshold, from the same "
+                        f"mass sums (rmse_eta_alt_threshold; default {PAPER_SETTINGS_FRACTION}, unbiased on "
+                        "the still tank at the paper's depth and speed of sound; 0: not computed)")
     c.set_defaults(func=cmd_compare)
 
     r = sub.add_parser("residual", help="SPH minus theory velocity on a grid at chosen times -> CSV",

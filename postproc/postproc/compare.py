@@ -40,7 +40,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .gauges import FluidCloud, SurfaceMethod, surface_profile, velocity_at_points
+from .gauges import (PAPER_SETTINGS_FRACTION, FluidCloud, SurfaceMethod, surface_profile, surface_profiles,
+                     velocity_at_points)
 from .reference import CaseReference, load_reference, stream_function_eta
 from .rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile
 from .runconf import KernelParams, read_run_conf
@@ -140,18 +141,21 @@ def eta_series(case_dir: Path, ref: CaseReference, x: float, params: KernelParam
 
 
 def gauge_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | None, params: KernelParams,
-                 method: SurfaceMethod = SurfaceMethod()) -> tuple[pd.DataFrame, pd.DataFrame | None]:
-    """One pass over the snapshots: eta at x (time, eta, eta_theory) and, with vg_z, the velocity gauge
-    at (x, vg_z) (time, u, u_theory, w, w_theory; first-order corrected interpolation)."""
+                 method: SurfaceMethod = SurfaceMethod(),
+                 alt_fraction: float | None = None) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """One pass over the snapshots: eta at x (time, eta, eta_theory; with alt_fraction also eta_alt,
+    the same mass sums read at that threshold) and, with vg_z, the velocity gauge at (x, vg_z)
+    (time, u, u_theory, w, w_theory; first-order corrected interpolation)."""
+    fractions = [method.fraction] + ([alt_fraction] if alt_fraction is not None else [])
     rows, vel = [], []
     for path in _snapshots(case_dir):
         s = read_snapshot(path)
         cloud = FluidCloud.from_snapshot(s, params)
-        rows.append((s.time, float(surface_profile(cloud, [x], params, method)[0])))
+        rows.append((s.time, *surface_profiles(cloud, [x], params, fractions, method.dz_over_dp)[:, 0]))
         if vg_z is not None:
             u, w = velocity_at_points(cloud, np.array([[x, vg_z]]), params)
             vel.append((s.time, float(u[0]), float(w[0])))
-    df = pd.DataFrame(rows, columns=["time", "eta"])
+    df = pd.DataFrame(rows, columns=["time", "eta"] + (["eta_alt"] if alt_fraction is not None else []))
     df["eta_theory"] = ref.eta(x, df["time"].to_numpy())
     if vg_z is None:
         return df, None
@@ -299,15 +303,21 @@ def current_error(profile: pd.DataFrame, surface_velocity: float) -> float:
 
 
 def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
-                 method: SurfaceMethod = SurfaceMethod()) -> dict:
+                 method: SurfaceMethod = SurfaceMethod(),
+                 alt_fraction: float | None = PAPER_SETTINGS_FRACTION) -> dict:
     """Every RMSE of the paper's tables for one case: {'rmse_eta', 'rmse_vx', 'rmse_vz'} plus the
-    series and profiles (DataFrames) they came from."""
+    series and profiles (DataFrames) they came from. alt_fraction (None or method's own: not
+    computed): RMSE(eta) and the level offset also with the surface read at that threshold
+    ('rmse_eta_alt_threshold', 'eta_level_offset_alt_threshold_m'; docs/postproc.md), from the same
+    mass sums."""
     case_dir = Path(case_dir)
     doc = case_document(case_dir)
     protocol = protocol or paper_protocol(doc)
     params = KernelParams.from_conf(read_run_conf(case_dir / "run.conf"))
     ref = load_reference(case_dir)
-    series, vel = gauge_series(case_dir, ref, protocol.eta_x, protocol.vg_z, params, method)
+    if alt_fraction is not None and alt_fraction == method.fraction:
+        alt_fraction = None
+    series, vel = gauge_series(case_dir, ref, protocol.eta_x, protocol.vg_z, params, method, alt_fraction)
     # a regular wave on still water is also measured against the fully nonlinear wave of the same
     # H and T: the paper's second-order target lacks its amplitude dispersion (docs/validation.md)
     sf = stream_function_eta(case_dir)
@@ -320,6 +330,10 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
                  "eta_level_offset_m": eta_level_offset(w["eta"], w["eta_theory"])}
     if sf is not None:
         out["rmse_eta_stream_function"] = rmse_eta(w["eta"], w["eta_stream_function"])
+    if alt_fraction is not None:
+        out["alt_threshold"] = alt_fraction
+        out["rmse_eta_alt_threshold"] = rmse_eta(w["eta_alt"], w["eta_theory"])
+        out["eta_level_offset_alt_threshold_m"] = eta_level_offset(w["eta_alt"], w["eta_theory"])
     if vel is not None:
         out["vel_series"] = vel
     if protocol.eta_profile_time is not None and protocol.eta_profile_range is not None:

@@ -47,6 +47,10 @@ _BATCH_POINTS = 20000
 CALIBRATED_FRACTION = 0.52
 #: threshold fraction exact on a perfect (or randomly jittered) particle lattice
 LATTICE_FRACTION = 0.5
+#: threshold fraction unbiased on the still tank at the paper's depth and speed of sound (1.5 m,
+#: c0 109.6 m/s, dp 0.02 m: docs/postproc.md "At the paper's settings"); postproc compare also
+#: reports RMSE(eta) read at it (rmse_eta_alt_threshold)
+PAPER_SETTINGS_FRACTION = 0.505
 
 
 @dataclass(frozen=True)
