@@ -74,3 +74,66 @@ TEST(Interaction, MomentumIsConserved) {
   EXPECT_LT(std::fabs(px), 1e-5 * scale);
   EXPECT_LT(std::fabs(pz), 1e-5 * scale);
 }
+
+// The packed neighbour records (ParticleView::pos / nb, what the CUDA backend's packed gather
+// reads) hold the SoA values, and interact_fluid / interact_boundary_dbc give bit for bit the same
+// result through them, on the host as on the device (CudaLoop.PackedGatherIsBitIdentical), under
+// mDBC (with the wall guard's boundary neighbours) and DBC, at cell reach 1 and 4.
+TEST(Interaction, PackedNeighbourRecordsGiveTheSameSums) {
+  test::TankGeometry g;
+  for (BoundaryKind bc : {BoundaryKind::mdbc, BoundaryKind::dbc}) {
+    RunConfig c = test::tank_config(g, EosKind::morris, bc);
+    ParticleSet ps = test::stirred_tank(c, g, 11, 0.3f);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.type[i] != kFluid) ps.rho_dev[i] = 0.5f * static_cast<float>(i % 7);  // boundary densities
+    std::vector<float> p(ps.size()), cs(ps.size());
+    const auto eos = EosMorris::make(c.rho0, c.c0, c.gravity);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      p[i] = eos.pressure_from_dev(ps.rho_dev[i]);
+      cs[i] = eos.sound_speed_from_dev(ps.rho_dev[i]);
+    }
+    std::vector<NeighbourPos> pos(ps.size());
+    std::vector<NeighbourState> nb(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      pos[i] = NeighbourPos{ps.x[i], ps.z[i]};
+      nb[i] = NeighbourState{ps.vx[i], ps.vz[i], ps.rho_dev[i], ps.type[i]};
+    }
+    const ParticleView soa{ps.type.data(), ps.x.data(),   ps.z.data(), ps.vx.data(), ps.vz.data(),
+                           ps.rho_dev.data(), p.data(), cs.data(),  ps.gx.data(), ps.gz.data()};
+    ParticleView packed = soa;
+    packed.pos = pos.data();
+    packed.nb = nb.data();
+    for (int reach : {1, 4}) {
+      CellList cells;
+      cells.configure_support(c.domain_xmin, c.domain_xmax, c.domain_zmin, c.domain_zmax, 2.0 * c.h, reach);
+      cells.build(ps.x.data(), ps.z.data(), ps.size());
+      const CellGridView G = cells.view();
+      std::size_t pairs = 0, boundary_checked = 0;
+      auto same = [&](const auto& ph) {
+        for (std::uint32_t a = 0; a < ps.size(); ++a) {
+          InteractionResult r1, r2;
+          if (ps.type[a] == kFluid) {
+            r1 = interact_fluid(a, soa, G, ph);
+            r2 = interact_fluid(a, packed, G, ph);
+          } else {
+            r1 = interact_boundary_dbc(a, soa, G, ph);
+            r2 = interact_boundary_dbc(a, packed, G, ph);
+            ++boundary_checked;
+          }
+          ASSERT_EQ(r1.ax, r2.ax) << a;
+          ASSERT_EQ(r1.az, r2.az) << a;
+          ASSERT_EQ(r1.drho, r2.drho) << a;
+          ASSERT_EQ(r1.mu_max, r2.mu_max) << a;
+          ASSERT_EQ(r1.pairs, r2.pairs) << a;
+          pairs += r1.pairs;
+        }
+      };
+      if (bc == BoundaryKind::mdbc)
+        same(make_physics<EosMorris, FourtakasDiffusion, BoundaryKind::mdbc>(c, eos, FourtakasDiffusion::make(c.delta, c.h)));
+      else
+        same(make_physics<EosMorris, FourtakasDiffusion, BoundaryKind::dbc>(c, eos, FourtakasDiffusion::make(c.delta, c.h)));
+      EXPECT_GT(pairs, 20u * ps.size());  // the sums are not empty
+      EXPECT_GT(boundary_checked, 100u);
+    }
+  }
+}
