@@ -75,8 +75,8 @@ TEST(Interaction, MomentumIsConserved) {
   EXPECT_LT(std::fabs(pz), 1e-5 * scale);
 }
 
-// The packed neighbour records (ParticleView::pos / nb, what the CUDA backend's packed gather
-// reads) hold the SoA values, and interact_fluid / interact_boundary_dbc give bit for bit the same
+// The packed neighbour records (ParticleView::pos / nb, filled by pack_neighbour as the CUDA
+// backend's pack kernel fills them) hold the SoA values, and interact_fluid / interact_boundary_dbc give bit for bit the same
 // result through them, on the host as on the device (CudaLoop.PackedGatherIsBitIdentical), under
 // mDBC (with the wall guard's boundary neighbours) and DBC, at cell reach 1 and 4.
 TEST(Interaction, PackedNeighbourRecordsGiveTheSameSums) {
@@ -92,14 +92,11 @@ TEST(Interaction, PackedNeighbourRecordsGiveTheSameSums) {
       p[i] = eos.pressure_from_dev(ps.rho_dev[i]);
       cs[i] = eos.sound_speed_from_dev(ps.rho_dev[i]);
     }
-    std::vector<NeighbourPos> pos(ps.size());
-    std::vector<NeighbourState> nb(ps.size());
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      pos[i] = NeighbourPos{ps.x[i], ps.z[i]};
-      nb[i] = NeighbourState{ps.vx[i], ps.vz[i], ps.rho_dev[i], ps.type[i]};
-    }
     const ParticleView soa{ps.type.data(), ps.x.data(),   ps.z.data(), ps.vx.data(), ps.vz.data(),
                            ps.rho_dev.data(), p.data(), cs.data(),  ps.gx.data(), ps.gz.data()};
+    std::vector<NeighbourPos> pos(ps.size());
+    std::vector<NeighbourState> nb(ps.size());
+    for (std::uint32_t i = 0; i < ps.size(); ++i) pack_neighbour(soa, i, pos.data(), nb.data());
     ParticleView packed = soa;
     packed.pos = pos.data();
     packed.nb = nb.data();

@@ -60,6 +60,13 @@ struct ParticleView {
   }
 };
 
+// Slot i's packed records from the SoA arrays (the CUDA backend's pack before a force gather).
+WCF_HD inline void pack_neighbour(const ParticleView& P, std::uint32_t i, NeighbourPos* pos,
+                                  NeighbourState* nb) {
+  pos[i] = NeighbourPos{P.x[i], P.z[i]};
+  nb[i] = NeighbourState{P.vx[i], P.vz[i], P.rho_dev[i], P.type[i]};
+}
+
 struct InteractionResult {
   float ax = 0.f, az = 0.f;  // dv/dt (Eq. 5, gravity included)
   float drho = 0.f;          // drho/dt (Eq. 9)
@@ -139,6 +146,8 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
   float dcont = 0.f;
   std::uint32_t pairs = 0;
   G.for_each_candidate(xa, za, [&](std::uint32_t b) {
+    const std::uint8_t tb = P.type[b];  // (one byte: boundary candidates are skipped first)
+    if (!is_fluid_like(tb)) return;
     double xb, zb;
     P.position(b, xb, zb);
     const float dx = static_cast<float>(xa - xb);
@@ -146,8 +155,6 @@ WCF_HD inline InteractionResult interact_boundary_dbc(std::uint32_t a, const Par
     const float r2 = dx * dx + dz * dz;
     if (r2 >= support2) return;
     const NeighbourState nb = P.state(b);
-    const std::uint8_t tb = static_cast<std::uint8_t>(nb.type);
-    if (!is_fluid_like(tb)) return;
     ++pairs;
     const float f = ph.kernel.grad_factor(sqrtf(r2));
     const float vr = -(nb.vx * dx + nb.vz * dz);  // (0 - v_b) . r_ab

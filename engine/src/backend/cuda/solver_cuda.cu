@@ -565,9 +565,7 @@ __global__ void pack_kernel(std::uint32_t n, ParticleView P, NeighbourPos* pos, 
                             const Control* ctl) {
   if (ctl->stop) return;
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= n) return;
-  pos[i] = NeighbourPos{P.x[i], P.z[i]};
-  nb[i] = NeighbourState{P.vx[i], P.vz[i], P.rho_dev[i], P.type[i]};
+  if (i < n) pack_neighbour(P, i, pos, nb);
 }
 
 // The gather (Eqs. 5, 8, 9, 10) and the step's reductions (warp shuffles, one atomic per warp).
