@@ -74,6 +74,7 @@ TEST(CudaLoop, ParityWithCpu) {
     int gather;  // GPU gather: 3 = row split, 1 = one thread per particle (both are tested)
     int reach;   // cell reach of both backends (4 is both backends' default)
     int packed = 0;  // GPU neighbour loads: 0 the default, 2 packed records (CudaOptions::packed)
+    bool mdbc_corrector = false;  // mDBC also at the corrector (RunConfig::mdbc_corrector)
   };
   const Combo combos[] = {// the 3-row split and the plain gather over the 3 x 3 stencil of 2h cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 1},
@@ -91,12 +92,15 @@ TEST(CudaLoop, ParityWithCpu) {
                           {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 1, 4},
                           // the packed neighbour records, in both gather layouts
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4, 2},
-                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 1, 2}};
+                          {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 1, 2},
+                          // mDBC at both half steps (the default: the predictor's only)
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4, 0, true}};
   const int steps = 50;
   for (const Combo& k : combos) {
     test::TankGeometry g;
     RunConfig c = test::tank_config(g, k.eos, k.bc, k.ddt);
     c.cell_reach = k.reach;
+    c.mdbc_corrector = k.mdbc_corrector;
     const ParticleSet init = test::stirred_tank(c, g, 7);
     auto cpu = make_cpu_solver(c, init);
     cuda::CudaOptions opt;
@@ -115,9 +119,9 @@ TEST(CudaLoop, ParityWithCpu) {
     EXPECT_EQ(gpu->step_count(), cpu->step_count());
     EXPECT_NEAR(gpu->time(), cpu->time(), 1e-5 * cpu->time());
     const FieldDiff d = compare(cpu->particles(), gpu->particles());
-    std::printf("[cuda parity] eos %d bc %d ddt %d gather %d reach %d packed %d, %d steps, %zu particles: max |dx| "
+    std::printf("[cuda parity] eos %d bc %d ddt %d gather %d reach %d packed %d mdbc_corrector %d, %d steps, %zu particles: max |dx| "
                 "%.3g m, |dv| %.3g m/s, |drho| fluid %.3g boundary %.3g kg/m^3, dt rel %.3g, pairs rel %.3g\n",
-                int(k.eos), int(k.bc), int(k.ddt), k.gather, k.reach, k.packed, steps, init.size(), d.pos, d.vel, d.rho_fluid,
+                int(k.eos), int(k.bc), int(k.ddt), k.gather, k.reach, k.packed, int(k.mdbc_corrector), steps, init.size(), d.pos, d.vel, d.rho_fluid,
                 d.rho_boundary, dt_rel, pairs_rel);
     EXPECT_EQ(d.missing, 0u);
     EXPECT_LT(d.pos, 1e-6);

@@ -2,9 +2,14 @@
 // linear density field exactly at the boundary particle; fallbacks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <random>
 
+#include "backend/cpu/solver_cpu.h"
 #include "physics/mdbc.h"
 #include "physics_fixture.h"
 #include "test_util.h"
@@ -131,4 +136,57 @@ TEST(Mdbc, EntryMapReproducesAdd) {
   }
   for (int k = 0; k < 9; ++k) EXPECT_EQ(acc[k], s.a[k]) << "entry a[" << k << "]";
   for (int k = 0; k < 3; ++k) EXPECT_EQ(acc[9 + k], s.b[k]) << "entry b[" << k << "]";
+}
+
+// The corrector's mDBC pass is optional (RunConfig::mdbc_corrector; DualSPHysics' MDBCCorrector,
+// off by default there and here). Off: a step computes the boundary densities once, from the
+// state at t^n, and keeps them through the corrector, so after one step they are the densities
+// of an mDBC pass over the initial state (evaluate_forces), to the round-off of the step's
+// different neighbour order. On: the corrector recomputes them at the half step, where the
+// stirred fluid (random velocities up to 0.3 m/s) has moved: they differ from the initial pass
+// by orders of magnitude more. Either way the flow is the same to well within the step's change.
+TEST(Mdbc, CorrectorPassIsOptional) {
+  test::TankGeometry g;
+  auto config = [&](bool corrector) {
+    RunConfig c = test::tank_config(g);
+    c.threads = 1;
+    c.mdbc_corrector = corrector;
+    return c;
+  };
+  const ParticleSet init = test::stirred_tank(config(false), g, 11, 0.3f);
+  InteractionFields at_t0;
+  make_cpu_solver(config(false), init)->evaluate_forces(at_t0);  // input order: index = id
+  auto boundary_by_id = [&](bool corrector, int steps) {
+    auto s = make_cpu_solver(config(corrector), init);
+    for (int k = 0; k < steps; ++k) {
+      const StepReport r = s->step(1.0);
+      EXPECT_FALSE(r.failed) << r.instability.describe();
+    }
+    std::map<std::uint32_t, std::array<double, 3>> by_id;  // rho - rho0 (boundary), x, z
+    const ParticleSet& ps = s->particles();
+    for (std::size_t i = 0; i < ps.size(); ++i) by_id[ps.id[i]] = {ps.rho_dev[i], ps.x[i], ps.z[i]};
+    return by_id;
+  };
+  double off_vs_t0 = 0, on_vs_t0 = 0;
+  int n_boundary = 0;
+  const auto off1 = boundary_by_id(false, 1), on1 = boundary_by_id(true, 1);
+  for (std::size_t i = 0; i < init.size(); ++i) {
+    if (init.type[i] != kBoundary) continue;
+    ++n_boundary;
+    off_vs_t0 = std::max(off_vs_t0, std::fabs(off1.at(init.id[i])[0] - at_t0.rho_dev[i]));
+    on_vs_t0 = std::max(on_vs_t0, std::fabs(on1.at(init.id[i])[0] - at_t0.rho_dev[i]));
+  }
+  std::printf("[mdbc corrector] %d boundary particles, one step: max |rho - rho(t0 pass)| off %.3g, "
+              "on %.3g kg/m^3\n", n_boundary, off_vs_t0, on_vs_t0);
+  ASSERT_GT(n_boundary, 100);
+  EXPECT_LT(off_vs_t0, 1e-5);
+  EXPECT_GT(on_vs_t0, 1e-3);
+  const auto off = boundary_by_id(false, 40), on = boundary_by_id(true, 40);
+  double dpos = 0;
+  for (const auto& [id, v] : off) {
+    const auto& w = on.at(id);
+    dpos = std::max({dpos, std::fabs(w[1] - v[1]), std::fabs(w[2] - v[2])});
+  }
+  std::printf("[mdbc corrector] 40 steps, off against on: max |dx| %.3g m (%.3g dp)\n", dpos, dpos / g.dp);
+  EXPECT_LT(dpos, 0.01 * g.dp);
 }

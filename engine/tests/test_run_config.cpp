@@ -63,6 +63,7 @@ outlet_absorption_tau = 0
 probes_file = none
 probe_dt = 0
 wall_guard = 0.1
+mdbc_corrector = off
 )";
 
 std::string error_of(const std::string& text) {
@@ -91,6 +92,7 @@ TEST(RunConfig, ParsesValidFile) {
   EXPECT_DOUBLE_EQ(c.rho_max, 1100);
   EXPECT_EQ(c.output_fields, (std::vector<std::string>{"x", "z", "vx", "vz", "rho", "p"}));
   EXPECT_EQ(c.threads, 0);
+  EXPECT_FALSE(c.mdbc_corrector);
 }
 
 TEST(RunConfig, RejectsMissingKey) {
@@ -102,13 +104,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:54:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:55:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:54:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:55:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -126,13 +128,14 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
       {"format", "format = wcf-run 2", "case/run.conf:2: key 'format'"},
       {"rho_max", "rho_max = 990", "case/run.conf:26: key 'rho_max'"},
       {"dt_out", "dt_out = nan", "case/run.conf:28: key 'dt_out'"},
+      {"mdbc_corrector", "mdbc_corrector = yes", "case/run.conf:54: key 'mdbc_corrector'"},
   };
   for (const auto& c : cases) {
     const std::string e = error_of(replace_line(kValid, c.key, c.line));
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:54:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:55:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {
@@ -200,6 +203,7 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   c.outlet_absorption_tau = 3;
   c.visc_boundary_factor = 0.25;
   c.wall_guard = 0.3;
+  c.mdbc_corrector = true;
   const RunConfig r = parse_run_config(format_run_config(c), "formatted");
   EXPECT_EQ(format_run_config(r), format_run_config(c));
   EXPECT_TRUE(r.open_boundaries && r.damping && r.outlet_absorption && !r.inlet_absorption);
@@ -208,6 +212,7 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   EXPECT_TRUE(r.damping_z && !r.damping_x);
   EXPECT_DOUBLE_EQ(r.visc_boundary_factor, 0.25);
   EXPECT_DOUBLE_EQ(r.wall_guard, 0.3);
+  EXPECT_TRUE(r.mdbc_corrector);
   EXPECT_DOUBLE_EQ(r.h, c.h);
   EXPECT_EQ(r.output_fields, c.output_fields);
 }

@@ -25,7 +25,7 @@ G, RHO0, D, L, DP = 9.81, 1000.0, 0.5, 2.0, 0.02
 @pytest.fixture(scope="module")
 def still_case(tmp_path_factory) -> Path:
     case = gencase(CASES / "still_water.xml", tmp_path_factory.mktemp("still") / "case",
-                   "run.t_end=2.0", "run.dt_out=0.5", "particles.dp=0.02")
+                   "run.t_end=2.0", "run.dt_out=0.25", "particles.dp=0.02")
     run_engine(case)
     return case
 
@@ -50,13 +50,22 @@ def test_velocity_below_one_percent_of_shallow_water_speed(still_case: Path) -> 
 
 def test_bed_pressure_hydrostatic_within_two_percent(still_case: Path) -> None:
     """Pressure of the fluid extrapolated to the bed (z = 0) by a linear fit p(z) over the
-    column away from the walls and the surface region, against rho0 g d."""
-    last = read_snapshot(list_snapshots(still_case)[-1])
+    column away from the walls and the surface region, against rho0 g d: the mean over the
+    snapshots of the second second (1, 1.25, ..., 2 s). At this c0 (22 m/s) the tank rings
+    acoustically, ±30-40 Pa (±0.8 %) about a mean 1.7 % above rho0 g d, so one instant
+    samples a phase: measured at 2 s 4983 and 5017 Pa with the mDBC pass at both half steps
+    and at the predictor only, whose means over 0.5-2 s are 4990 and 4991 Pa."""
     conf = read_run_conf(still_case / "run.conf")
-    fluid = (last["type"] == 0) & (last["x"] > 0.2) & (last["x"] < L - 0.2) & (last["z"] < D - 0.1)
-    rho = last["rho"][fluid].astype(float)
-    p = pressure_from_density(rho, EosParams.from_conf(conf))
-    slope, p_bed = np.polyfit(last["z"][fluid], p, 1)
+    fits = []
+    for snap in list_snapshots(still_case):
+        s = read_snapshot(snap)
+        if s.time < 1.0 - 1e-9:
+            continue
+        fluid = (s["type"] == 0) & (s["x"] > 0.2) & (s["x"] < L - 0.2) & (s["z"] < D - 0.1)
+        p = pressure_from_density(s["rho"][fluid].astype(float), EosParams.from_conf(conf))
+        fits.append(np.polyfit(s["z"][fluid], p, 1))
+    assert len(fits) == 5
+    slope, p_bed = np.mean(fits, axis=0)
     assert p_bed == pytest.approx(RHO0 * G * D, rel=0.02)
     assert slope == pytest.approx(-RHO0 * G, rel=0.05)
 

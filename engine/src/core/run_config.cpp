@@ -138,7 +138,7 @@ const std::vector<std::string>& run_config_keys() {
       "rho0",          "c0",          "eos",            "tait_gamma",
       "dp",            "h",           "mass_fluid",     "mass_boundary",
       "visc_alpha",    "visc_boundary_factor", "density_diffusion", "delta", "boundary",
-      "mdbc_det_min",  "wall_guard",  "cfl",         "still_water_level", "domain_xmin",
+      "mdbc_det_min",  "mdbc_corrector", "wall_guard",  "cfl",         "still_water_level", "domain_xmin",
       "domain_xmax",   "domain_zmin", "domain_zmax",    "rho_min",
       "rho_max",       "t_end",       "dt_out",         "output_fields",
       "threads",
@@ -223,6 +223,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.boundary =
       r.choice<BoundaryKind>("boundary", {{"mdbc", BoundaryKind::mdbc}, {"dbc", BoundaryKind::dbc}});
   c.mdbc_det_min = r.non_negative("mdbc_det_min");
+  c.mdbc_corrector = r.choice<bool>("mdbc_corrector", {{"on", true}, {"off", false}});
   c.wall_guard = r.non_negative("wall_guard");
   c.cfl = r.positive("cfl");
   if (c.cfl > 1.0) r.fail("cfl", "expected 0 < cfl <= 1");
@@ -335,7 +336,8 @@ std::string format_run_config(const RunConfig& c) {
     << "\ndensity_diffusion = "
     << (c.density_diffusion == DiffusionKind::fourtakas ? "fourtakas" : "none")
     << "\ndelta = " << c.delta << "\nboundary = " << (c.boundary == BoundaryKind::mdbc ? "mdbc" : "dbc")
-    << "\nmdbc_det_min = " << c.mdbc_det_min << "\nwall_guard = " << c.wall_guard
+    << "\nmdbc_det_min = " << c.mdbc_det_min
+    << "\nmdbc_corrector = " << on_off(c.mdbc_corrector) << "\nwall_guard = " << c.wall_guard
     << "\ncfl = " << c.cfl
     << "\nstill_water_level = " << c.still_water_level << "\ndomain_xmin = " << c.domain_xmin
     << "\ndomain_xmax = " << c.domain_xmax << "\ndomain_zmin = " << c.domain_zmin

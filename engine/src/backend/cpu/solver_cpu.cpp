@@ -113,7 +113,7 @@ class SolverCpu final : public Solver {
     // at most 5 (delta/h)^4 of the peak, 1e-11)
     impose_buffer_conditions(t_ + 0.5 * dt, true);
     TimestepTerms tt2;
-    compute_forces(tt2, pairs);
+    compute_forces(tt2, pairs, cfg_.mdbc_corrector);
 #pragma omp parallel for schedule(static)
     for (Index a = 0; a < n; ++a) {
       if (ps_.type[a] == kBoundary) {
@@ -554,12 +554,14 @@ class SolverCpu final : public Solver {
       if (ps_.type[a] == kFluid) apply_damping(damp_, ps_.x[a], dt, ps_.vx[a], ps_.vz[a]);
   }
 
-  // EOS, mDBC boundary densities, then the gather over neighbours.
-  void compute_forces(TimestepTerms& tt, std::uint64_t& pairs_total) {
+  // [mDBC boundary densities], EOS, then the gather over neighbours. mdbc = false (the
+  // corrector unless cfg_.mdbc_corrector): the boundary keeps the densities of the predictor's
+  // pass, as DualSPHysics without MDBCCorrector (docs/engine.md "Step structure").
+  void compute_forces(TimestepTerms& tt, std::uint64_t& pairs_total, bool mdbc = true) {
     const Index n = static_cast<Index>(ps_.size());
     const ParticleView P = view();
     const CellGridView G = cells_.view();
-    if constexpr (Phys::boundary == BoundaryKind::mdbc) {
+    if (Phys::boundary == BoundaryKind::mdbc && mdbc) {
 #pragma omp parallel for schedule(dynamic, 512)
       for (Index a = 0; a < n; ++a) {
         if (ps_.type[a] == kBoundary)

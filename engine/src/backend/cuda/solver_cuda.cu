@@ -2156,8 +2156,10 @@ class SolverCuda final : public Solver {
       mark("impose 2");
     }
     if constexpr (Phys::boundary == BoundaryKind::mdbc) {
-      launch_mdbc(P2, G2, cur_.rho_dev.ptr, s, ghost);
-      mark("mdbc 2");
+      if (cfg_.mdbc_corrector) {  // else the predictor's densities (copied into cur_) stand
+        launch_mdbc(P2, G2, cur_.rho_dev.ptr, s, ghost);
+        mark("mdbc 2");
+      }
     }
     launch_gather(gather_view(P2, s), G2, s, gather_);
     mark("forces 2");
