@@ -1,9 +1,13 @@
 // Readers of inlet.dat (wcf-inlet 1 and 2) and current.dat (wcf-current 1), docs/formats.md 4-5.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -221,4 +225,48 @@ TEST(CurrentProfile, RejectsBadInputNamingFileAndLine) {
                "case/current.dat:6: missing header key 'n_points'", false);
   expect_error(current_text("0 0.1\n0.75 abc\n1.5 0.2\n"), "case/current.dat:8: expected a finite real",
                false);
+}
+
+// inlet_row_weight_from (the CUDA state kernel's search from the last row) gives the rows and
+// the weight of the binary search, bit for bit, for any hint: good ones (at or a few rows before
+// the answer), hints past the answer, far-behind hints (the scan gives up), 0 and out-of-range
+// ones, and times before, on and after the series' rows. Uneven row times, so a wrong row
+// shows in w.
+TEST(InletSeries, RowSearchFromAHintEqualsTheBinarySearch) {
+  std::vector<double> t(500);
+  t[0] = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) t[i] = t[i - 1] + 0.004 + 0.001 * std::sin(0.7 * double(i));
+  const int n = static_cast<int>(t.size());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ut(-0.1, t.back() + 0.1);
+  std::uniform_int_distribution<int> uh(-3, n + 3);
+  int checked = 0, hinted = 0;
+  auto check = [&](double time, int hint) {
+    const InletRowWeight a = inlet_row_weight(t.data(), n, time);
+    const InletRowWeight b = inlet_row_weight_from(t.data(), n, time, hint);
+    ASSERT_EQ(a.r0, b.r0) << "time " << time << " hint " << hint;
+    ASSERT_EQ(a.r1, b.r1) << "time " << time << " hint " << hint;
+    ASSERT_EQ(std::memcmp(&a.w, &b.w, sizeof(double)), 0) << "time " << time << " hint " << hint;
+    ++checked;
+  };
+  for (int k = 0; k < 20000; ++k) {
+    const double time = ut(rng);
+    check(time, uh(rng));  // any hint
+    const int r1 = inlet_row_weight(t.data(), n, time).r1;
+    for (int back = 0; back <= kInletRowScan + 2; ++back) {  // hints at and before the answer
+      check(time, r1 - back);
+      ++hinted;
+    }
+    check(time, r1 + 1);  // past it
+  }
+  for (int i = 0; i < n; ++i)
+    for (int hint : {0, i - 1, i, i + 1}) check(t[i], hint);  // on the rows themselves
+  // a run's sequence of times t, t + dt/2, ... with the hint carried
+  int hint = 0;
+  for (double time = 0.0; time < t.back() + 0.05; time += 1.3e-4) {
+    check(time, hint);
+    hint = inlet_row_weight_from(t.data(), n, time, hint).r1;
+  }
+  EXPECT_GT(checked, 200000);
+  EXPECT_GT(hinted, 200000);
 }

@@ -141,6 +141,33 @@ WCF_HD inline InletRowWeight inlet_row_weight(const double* t, int n_rows, doubl
   return rw;
 }
 
+// The rows and weight of inlet_row_weight (the same bits), found from a hint by a short forward
+// scan: `hint` is the r1 of an earlier time of the same run (the CUDA backend keeps the last
+// one per evaluation time in its control block), so the answer is at or a few rows after it
+// (one row per 4.5 ms of the series against a step of 0.1 ms); a hint that is not at or before
+// the answer, or that is more than kInletRowScan rows short of it, falls back to the binary
+// search. Saves the binary search's ~14 dependent loads (8,850 rows) per evaluation.
+constexpr int kInletRowScan = 8;
+WCF_HD inline InletRowWeight inlet_row_weight_from(const double* t, int n_rows, double time,
+                                                   int hint) {
+  if (hint >= 1 && hint < n_rows && time > t[0] && time < t[n_rows - 1] && t[hint - 1] <= time) {
+    for (int r1 = hint; r1 < n_rows && r1 < hint + kInletRowScan; ++r1) {
+      if (t[r1] > time) {  // the first row after time: std::upper_bound's, as the search
+        InletRowWeight rw;
+        rw.r1 = r1;
+        rw.r0 = r1 - 1;
+#if defined(__CUDA_ARCH__)
+        rw.w = __ddiv_rn(__dsub_rn(time, t[rw.r0]), __dsub_rn(t[rw.r1], t[rw.r0]));
+#else
+        rw.w = (time - t[rw.r0]) / (t[rw.r1] - t[rw.r0]);
+#endif
+        return rw;
+      }
+    }
+  }
+  return inlet_row_weight(t, n_rows, time);
+}
+
 // (1 - w) a + w b in double, rounded to float; no FMA contraction on the device, so host and
 // device give the same bits.
 WCF_HD inline float inlet_lerp(float a, float b, double w) {

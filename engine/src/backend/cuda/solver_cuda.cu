@@ -144,6 +144,9 @@ struct Control {
   // dt_probe = 0: no probes.
   double dt_probe, tol_probe;
   unsigned long long next_p;
+  // The inlet series row r1 of the last ObcState at t (0) and at t + dt/2 (1): the hints of
+  // inlet_row_weight_from (0: none yet, the binary search).
+  int inlet_row[2];
 };
 
 // Faults of the life cycle (the run cannot go on; the host throws).
@@ -937,19 +940,26 @@ struct ObcParams {
 // ObcState at t (mid = 0) or t + dt/2 (mid = 1), with the absorbing corrections now in the
 // control block: one block; thread 0 the scalar fields, every thread some values of the
 // inlet frame (physics/inlet_profile.h inlet_frame_value, the host frame_at's function).
-__global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, const Control* ctl) {
+// The series rows are found once, by thread 0, from the last evaluation's row (the binary
+// search of every thread was most of the kernel's ~9 us: 14 dependent loads at 8,850 rows).
+__global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, Control* ctl) {
   if (ctl->stop) return;
   const double t = mid ? __dadd_rn(ctl->t, __dmul_rn(0.5, ctl->dt)) : ctl->t;  // CPU t_ + 0.5 dt
+  __shared__ InletRowWeight s_rw;
   if (threadIdx.x == 0) {
     obc_state_fields(O.zone[0], O.zone[1], O.outlet_level, O.current, O.det_min, O.dev_min,
                      O.dev_max, static_cast<float>(ctl->du[0]), static_cast<float>(ctl->du[1]), *st);
-    if (O.has_inlet)
+    if (O.has_inlet) {
       inlet_frame_header(O.series, st->inlet);
-    else
+      s_rw = inlet_row_weight_from(O.series.t, O.series.n_rows, t, ctl->inlet_row[mid]);
+      ctl->inlet_row[mid] = s_rw.r1;
+    } else {
       still_water_frame(O.still_water_level, st->inlet);
+    }
   }
   if (!O.has_inlet) return;
-  const InletRowWeight rw = inlet_row_weight(O.series.t, O.series.n_rows, t);
+  __syncthreads();
+  const InletRowWeight rw = s_rw;
   const int nv = inlet_frame_n_values(O.series);
   for (int k = threadIdx.x; k < nv; k += blockDim.x) inlet_frame_value(O.series, rw, k, st->inlet);
 }
