@@ -74,7 +74,7 @@ TEST(CudaLoop, ParityWithCpu) {
     int gather;  // GPU gather: 3 = row split, 1 = one thread per particle (both are tested)
     int reach;   // cell reach of both backends (4 is both backends' default)
     int packed = 0;  // GPU neighbour loads: 0 the default, 2 packed records (CudaOptions::packed)
-    bool mdbc_corrector = false;  // mDBC also at the corrector (RunConfig::mdbc_corrector)
+    bool mdbc_corrector = true;  // mDBC also at the corrector (RunConfig::mdbc_corrector)
   };
   const Combo combos[] = {// the 3-row split and the plain gather over the 3 x 3 stencil of 2h cells
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 3, 1},
@@ -93,8 +93,8 @@ TEST(CudaLoop, ParityWithCpu) {
                           // the packed neighbour records, in both gather layouts
                           {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4, 2},
                           {EosKind::tait, BoundaryKind::dbc, DiffusionKind::fourtakas, 3, 1, 2},
-                          // mDBC at both half steps (the default: the predictor's only)
-                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4, 0, true}};
+                          // mDBC at the predictor only (the default: at both half steps)
+                          {EosKind::morris, BoundaryKind::mdbc, DiffusionKind::fourtakas, 1, 4, 0, false}};
   const int steps = 50;
   for (const Combo& k : combos) {
     test::TankGeometry g;

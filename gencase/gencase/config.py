@@ -72,9 +72,9 @@ class PhysicsConfig:
     cfl: float = 0.3  # CFL number (the paper's 0.2, section 2.1, costs 1.5x the steps: docs/tradeoff.md "Defaults")
     boundary: BoundaryKind = "mdbc"  # modified dynamic boundary condition (paper section 2.2)
     mdbc_det_min: float = 1e-3  # below this determinant mDBC falls back to Shepard (first order above)
-    # mDBC boundary densities also at the corrector's half step (DualSPHysics' MDBCCorrector, off
-    # there by default as here: once per step, from the state at t^n; docs/engine.md "Step structure")
-    mdbc_corrector: bool = False
+    # mDBC boundary densities at both half steps; false: once per step, from the state at t^n
+    # (one ghost gather fewer, measured worse in RMSE(eta): docs/engine.md "Step structure")
+    mdbc_corrector: bool = True
     wall_guard: float = 0.1  # kappa: push-back K = kappa c0^2/dp^2 on fluid inside an mDBC wall (0: off)
 
 

@@ -35,9 +35,9 @@ struct RunConfig {
   double delta = 0;
   BoundaryKind boundary = BoundaryKind::dbc;
   double mdbc_det_min = 0;
-  // mDBC boundary densities also at the corrector's half step (DualSPHysics' MDBCCorrector);
-  // off: once per step, from the state at t^n, kept through the corrector (docs/engine.md).
-  bool mdbc_corrector = false;
+  // mDBC boundary densities also at the corrector's half step (gencase's default); off: once
+  // per step, from the state at t^n, kept through the corrector (docs/engine.md "Step structure").
+  bool mdbc_corrector = true;
   double cfl = 0;
   double still_water_level = 0;
   double domain_xmin = 0, domain_xmax = 0, domain_zmin = 0, domain_zmax = 0;

@@ -555,8 +555,8 @@ class SolverCpu final : public Solver {
   }
 
   // [mDBC boundary densities], EOS, then the gather over neighbours. mdbc = false (the
-  // corrector unless cfg_.mdbc_corrector): the boundary keeps the densities of the predictor's
-  // pass, as DualSPHysics without MDBCCorrector (docs/engine.md "Step structure").
+  // corrector with cfg_.mdbc_corrector off): the boundary keeps the densities of the
+  // predictor's pass (docs/engine.md "Step structure").
   void compute_forces(TimestepTerms& tt, std::uint64_t& pairs_total, bool mdbc = true) {
     const Index n = static_cast<Index>(ps_.size());
     const ParticleView P = view();
