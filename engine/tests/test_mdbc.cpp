@@ -138,8 +138,8 @@ TEST(Mdbc, EntryMapReproducesAdd) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(acc[9 + k], s.b[k]) << "entry b[" << k << "]";
 }
 
-// The corrector's mDBC pass is optional (RunConfig::mdbc_corrector; DualSPHysics' MDBCCorrector,
-// off by default there and here). Off: a step computes the boundary densities once, from the
+// The corrector's mDBC pass is optional (RunConfig::mdbc_corrector, on by default; off is a
+// measured speed-accuracy trade, docs/engine.md "Step structure"). Off: a step computes the boundary densities once, from the
 // state at t^n, and keeps them through the corrector, so after one step they are the densities
 // of an mDBC pass over the initial state (evaluate_forces), to the round-off of the step's
 // different neighbour order. On: the corrector recomputes them at the half step, where the

@@ -119,6 +119,19 @@ struct InletRowWeight {
   double w = 0;
 };
 
+// Rows r1 - 1 and r1 (t[r1 - 1] <= time < t[r1]) and the weight of r1; no FMA on the device.
+WCF_HD inline InletRowWeight inlet_rows_around(const double* t, int r1, double time) {
+  InletRowWeight rw;
+  rw.r1 = r1;
+  rw.r0 = r1 - 1;
+#if defined(__CUDA_ARCH__)
+  rw.w = __ddiv_rn(__dsub_rn(time, t[rw.r0]), __dsub_rn(t[rw.r1], t[rw.r0]));
+#else
+  rw.w = (time - t[rw.r0]) / (t[rw.r1] - t[rw.r0]);
+#endif
+  return rw;
+}
+
 WCF_HD inline InletRowWeight inlet_row_weight(const double* t, int n_rows, double time) {
   InletRowWeight rw;
   if (time <= t[0]) return rw;
@@ -131,14 +144,7 @@ WCF_HD inline InletRowWeight inlet_row_weight(const double* t, int n_rows, doubl
     const int mid = (lo + hi) / 2;
     if (t[mid] <= time) lo = mid + 1; else hi = mid;
   }
-  rw.r1 = lo;
-  rw.r0 = lo - 1;
-#if defined(__CUDA_ARCH__)
-  rw.w = __ddiv_rn(__dsub_rn(time, t[rw.r0]), __dsub_rn(t[rw.r1], t[rw.r0]));
-#else
-  rw.w = (time - t[rw.r0]) / (t[rw.r1] - t[rw.r0]);
-#endif
-  return rw;
+  return inlet_rows_around(t, lo, time);
 }
 
 // The rows and weight of inlet_row_weight (the same bits), found from a hint by a short forward
@@ -152,17 +158,8 @@ WCF_HD inline InletRowWeight inlet_row_weight_from(const double* t, int n_rows, 
                                                    int hint) {
   if (hint >= 1 && hint < n_rows && time > t[0] && time < t[n_rows - 1] && t[hint - 1] <= time) {
     for (int r1 = hint; r1 < n_rows && r1 < hint + kInletRowScan; ++r1) {
-      if (t[r1] > time) {  // the first row after time: std::upper_bound's, as the search
-        InletRowWeight rw;
-        rw.r1 = r1;
-        rw.r0 = r1 - 1;
-#if defined(__CUDA_ARCH__)
-        rw.w = __ddiv_rn(__dsub_rn(time, t[rw.r0]), __dsub_rn(t[rw.r1], t[rw.r0]));
-#else
-        rw.w = (time - t[rw.r0]) / (t[rw.r1] - t[rw.r0]);
-#endif
-        return rw;
-      }
+      // the first row after time: std::upper_bound's, as the search
+      if (t[r1] > time) return inlet_rows_around(t, r1, time);
     }
   }
   return inlet_row_weight(t, n_rows, time);
