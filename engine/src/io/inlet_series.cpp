@@ -241,10 +241,14 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
     if (r == 0 && std::fabs(row[0]) > 1e-9) f.fail(line, "the first row must be at t = 0");
     if (r > 0 && !(row[0] > s.t.back())) f.fail(line, "t is not increasing");
     s.t.push_back(row[0]);
+    // a surface: above the bed and below ten depths (no wave on a flume reaches that; the
+    // velocity profile extrapolated to a far higher surface overflows float, a fuzzing finding)
+    const double zs_max = kInletMaxSurfaceDepths * s.still_water_level;
+    auto surface_ok = [&](double v) { return v > 0 && static_cast<float>(v) > 0 && v <= zs_max; };
     std::size_t c = 1;
     for (int i = 0; i < s.n_sections; ++i) {
-      if (!(row[c] > 0 && static_cast<float>(row[c]) > 0 && fits_float(row[c])))
-        f.fail(line, "zs_" + std::to_string(i) + " must be > 0 (above the bed) and within float range");
+      if (!surface_ok(row[c]))
+        f.fail(line, "zs_" + std::to_string(i) + " must be > 0 (above the bed) and at most 10 x still_water_level");
       s.zs.push_back(static_cast<float>(row[c++]));
       for (int j = 0; j < s.n_heights; ++j) {
         if (!fits_float(row[c]))
@@ -253,13 +257,13 @@ InletSeries parse_inlet_series(const std::string& text, const std::string& sourc
       }
     }
     if (has_strip) {
-      if (!(row[c] > 0 && static_cast<float>(row[c]) > 0 && fits_float(row[c])))
-        f.fail(line, "zs_strip must be > 0 (above the bed) and within float range");
+      if (!surface_ok(row[c]))
+        f.fail(line, "zs_strip must be > 0 (above the bed) and at most 10 x still_water_level");
       s.zs_strip.push_back(static_cast<float>(row[c++]));
     }
     if (has_outlet_strip) {
-      if (!(row[c] > 0 && static_cast<float>(row[c]) > 0 && fits_float(row[c])))
-        f.fail(line, "zs_outlet_strip must be > 0 (above the bed) and within float range");
+      if (!surface_ok(row[c]))
+        f.fail(line, "zs_outlet_strip must be > 0 (above the bed) and at most 10 x still_water_level");
       s.zs_outlet_strip.push_back(static_cast<float>(row[c++]));
     }
   }

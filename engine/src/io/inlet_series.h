@@ -12,6 +12,9 @@
 
 namespace wcf {
 
+// The highest surface an inlet.dat may give, in still-water depths (formats.md section 4).
+constexpr double kInletMaxSurfaceDepths = 10.0;
+
 struct InletSeries {
   std::string source;
   double still_water_level = 0;
