@@ -26,7 +26,7 @@ const char* kUsage =
     "                      checkpoints and --restart as on the CPU\n"
     "  --threads N         OpenMP threads (overrides run.conf 'threads'; 0 = all cores)\n"
     "  --cell-reach R      neighbour-search cells of side 2h/R, R = 1..4 (0, the default: the\n"
-    "                      backend's fastest measured, cpu 4, cuda 1). Changes the order of\n"
+    "                      backend's fastest measured, 4 on both). Changes the order of\n"
     "                      the sums only (round-off); --restart is bit-identical with the same R\n"
     "  --max-steps N       stop when the step counter reaches N (benchmarks; counted from t = 0\n"
     "                      across restarts)\n"

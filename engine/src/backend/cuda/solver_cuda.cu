@@ -1171,6 +1171,21 @@ __global__ void obc_create_kernel(std::uint32_t cap, ObcParams O, const ObcState
 // fixed order), so runs repeat bit for bit.
 constexpr int kStripBlock = 256;
 
+// The two sums w0, w1 of one block of kStripBlock threads, by a shared-memory tree in a fixed
+// order (bit-reproducible), left in s0[0] and s1[0] for every thread after the last barrier.
+__device__ inline void block_sum2(double* s0, double* s1, double w0, double w1) {
+  s0[threadIdx.x] = w0;
+  s1[threadIdx.x] = w1;
+  __syncthreads();
+  for (int o = kStripBlock / 2; o > 0; o >>= 1) {
+    if (threadIdx.x < o) {
+      s0[threadIdx.x] += s0[threadIdx.x + o];
+      s1[threadIdx.x] += s1[threadIdx.x + o];
+    }
+    __syncthreads();
+  }
+}
+
 __global__ void __launch_bounds__(kStripBlock) strip_kernel(std::uint32_t n, ObcParams O,
                                                             const double* x, const std::uint8_t* type,
                                                             double2* part, const Control* ctl) {
@@ -1182,16 +1197,7 @@ __global__ void __launch_bounds__(kStripBlock) strip_kernel(std::uint32_t n, Obc
     w0 = strip_weight(O.strip[0], x[a]);
     w1 = strip_weight(O.strip[1], x[a]);
   }
-  s0[threadIdx.x] = w0;
-  s1[threadIdx.x] = w1;
-  __syncthreads();
-  for (int o = kStripBlock / 2; o > 0; o >>= 1) {
-    if (threadIdx.x < o) {
-      s0[threadIdx.x] += s0[threadIdx.x + o];
-      s1[threadIdx.x] += s1[threadIdx.x + o];
-    }
-    __syncthreads();
-  }
+  block_sum2(s0, s1, w0, w1);
   if (threadIdx.x == 0) part[blockIdx.x] = make_double2(s0[0], s1[0]);
 }
 
@@ -1208,16 +1214,7 @@ __global__ void __launch_bounds__(kStripBlock) absorb_kernel(ObcParams O, const 
     w0 += part[i].x;
     w1 += part[i].y;
   }
-  s0[threadIdx.x] = w0;
-  s1[threadIdx.x] = w1;
-  __syncthreads();
-  for (int o = kStripBlock / 2; o > 0; o >>= 1) {
-    if (threadIdx.x < o) {
-      s0[threadIdx.x] += s0[threadIdx.x + o];
-      s1[threadIdx.x] += s1[threadIdx.x + o];
-    }
-    __syncthreads();
-  }
+  block_sum2(s0, s1, w0, w1);
   if (threadIdx.x != 0) return;
   const double wsum[2] = {s0[0], s1[0]};
   const double target[2] = {O.has_inlet ? inlet_target_level(st->inlet, O.depth) : 0.0,
