@@ -24,8 +24,13 @@ from typing import Sequence
 import numpy as np
 from scipy.spatial import cKDTree
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postproc"))
+from postproc.physics import wendland_2d_grad_factor  # noqa: E402
+from postproc.runconf import read_run_conf  # noqa: E402
+from postproc.snapshot import TYPE_CODES, list_snapshots, read_snapshot  # noqa: E402
+
 TERMS = ("p_fluid", "p_bnd", "v_fluid", "v_bnd")
-FLUID, BOUNDARY = 0, 1
+FLUID, BOUNDARY = TYPE_CODES["fluid"], TYPE_CODES["boundary"]
 
 
 @dataclass(frozen=True)
@@ -39,14 +44,9 @@ class PairParams:
 
 
 def read_params(case: Path) -> PairParams:
-    conf: dict[str, str] = {}
-    for line in (case / "run.conf").read_text().splitlines():
-        if "=" in line and not line.lstrip().startswith("#"):
-            k, v = line.split("=", 1)
-            conf[k.strip()] = v.strip()
-    return PairParams(float(conf["h"]), float(conf["c0"]), float(conf["visc_alpha"]),
-                      float(conf["visc_boundary_factor"]), float(conf["mass_fluid"]),
-                      float(conf["mass_boundary"]))
+    conf = read_run_conf(case / "run.conf")
+    return PairParams(*(conf.get_float(k) for k in ("h", "c0", "visc_alpha", "visc_boundary_factor",
+                                                    "mass_fluid", "mass_boundary")))
 
 
 def x_accelerations(x: np.ndarray, z: np.ndarray, vx: np.ndarray, vz: np.ndarray, rho: np.ndarray,
@@ -55,8 +55,6 @@ def x_accelerations(x: np.ndarray, z: np.ndarray, vx: np.ndarray, vz: np.ndarray
     -sum_b m_b ((p_a + p_b)/(rho_a rho_b) + Pi_ab) grad_a W_ab, grad_a W_ab = F(r) (r_a - r_b),
     with Pi_ab of Eq. (6) (approaching pairs, c_ab = c0) times visc_boundary_factor for boundary b."""
     h = prm.h
-    alpha_d = 7.0 / (4.0 * np.pi * h * h)
-    grad_coef = -5.0 * alpha_d / (h * h)
     eta2 = 0.01 * h * h
     bnd = ptype == BOUNDARY
     tree = cKDTree(np.c_[x, z])
@@ -65,8 +63,7 @@ def x_accelerations(x: np.ndarray, z: np.ndarray, vx: np.ndarray, vz: np.ndarray
         b = np.array([i for i in nbrs if i != a], dtype=int)
         dx, dz = x[a] - x[b], z[a] - z[b]
         r2 = dx * dx + dz * dz
-        t = np.clip(1.0 - 0.5 * np.sqrt(r2) / h, 0.0, None)
-        f = grad_coef * t**3
+        f = wendland_2d_grad_factor(np.sqrt(r2), h)
         isb = bnd[b]
         mass = np.where(isb, prm.mass_boundary, prm.mass_fluid)
         press = mass * (p[a] + p[b]) / (rho[a] * rho[b]) * f * dx
@@ -86,8 +83,6 @@ class Budget:
 
 
 def row_budget(case: Path, t0: float, t1: float, x0: float, x1: float, dz: float, rows: int) -> Budget:
-    from postproc.snapshot import list_snapshots, read_snapshot
-
     prm = read_params(case)
     acc = np.zeros((len(TERMS), rows))
     count = np.zeros(rows)

@@ -140,11 +140,12 @@ TEST(Mdbc, EntryMapReproducesAdd) {
 
 // The corrector's mDBC pass is optional (RunConfig::mdbc_corrector, on by default; off is a
 // measured speed-accuracy trade, docs/engine.md "Step structure"). Off: a step computes the
-// boundary densities once, from the state at t^n, and keeps them through the corrector, so after one step they are the densities
-// of an mDBC pass over the initial state (evaluate_forces), to the round-off of the step's
-// different neighbour order. On: the corrector recomputes them at the half step, where the
-// stirred fluid (random velocities up to 0.3 m/s) has moved: they differ from the initial pass
-// by orders of magnitude more. Either way the flow is the same to well within the step's change.
+// boundary densities once, from the state at t^n, and keeps them through the corrector, so after
+// one step they are the densities of an mDBC pass over the initial state (evaluate_forces), to
+// the round-off of the step's different neighbour order. On: the corrector recomputes them at
+// the half step, where the stirred fluid (random velocities up to 0.3 m/s) has moved: they
+// differ from the initial pass by orders of magnitude more. Either way the flow is the same to
+// well within the step's change.
 TEST(Mdbc, CorrectorPassIsOptional) {
   test::TankGeometry g;
   auto config = [&](bool corrector) {

@@ -19,6 +19,14 @@ def wendland_2d(r: np.ndarray, h: float) -> np.ndarray:
     return alpha_d * t**4 * (2.0 * q + 1.0)
 
 
+def wendland_2d_grad_factor(r: np.ndarray, h: float) -> np.ndarray:
+    """F(r) with grad_a W_ab = F(r) (r_a - r_b) for the kernel above (the engine's grad_factor):
+    dW/dr / r = -5 alpha_D / h^2 (1 - q/2)^3, 0 for q >= 2."""
+    q = np.asarray(r, dtype=np.float64) / h
+    alpha_d = 7.0 / (4.0 * np.pi * h * h)
+    return -5.0 * alpha_d / (h * h) * np.clip(1.0 - 0.5 * q, 0.0, None) ** 3
+
+
 def pressure_from_density(rho: np.ndarray, eos: EosParams) -> np.ndarray:
     """Pressure from density with the run's equation of state.
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from postproc.physics import pressure_from_density, wendland_2d
+from postproc.physics import pressure_from_density, wendland_2d, wendland_2d_grad_factor
 from postproc.runconf import EosParams, KernelParams, RunConfError, parse_run_conf, read_run_conf
 
 P = Path("case/run.conf")
@@ -71,6 +71,15 @@ def test_wendland_normalised_and_compact() -> None:
     assert wendland_2d(2 * h, h) == 0.0 and wendland_2d(3 * h, h) == 0.0
     # closed form at q = 1: alpha_D (1/2)^4 * 3
     assert wendland_2d(h, h) == pytest.approx(7 / (4 * math.pi * h * h) * 3 / 16, rel=1e-14)
+
+
+def test_wendland_grad_factor_is_dw_dr_over_r() -> None:
+    h = 0.0424
+    r = np.linspace(0.05, 1.95, 20) * h
+    eps = 1e-7 * h
+    dw_dr = (wendland_2d(r + eps, h) - wendland_2d(r - eps, h)) / (2 * eps)
+    np.testing.assert_allclose(wendland_2d_grad_factor(r, h) * r, dw_dr, rtol=1e-6)
+    assert wendland_2d_grad_factor(2 * h, h) == 0.0 and wendland_2d_grad_factor(3 * h, h) == 0.0
 
 
 def test_morris_eos_eq12() -> None:
