@@ -100,6 +100,7 @@ set(WCF_TEST_SOURCES
   tests/test_wall_guard.cpp
   tests/test_density_diffusion.cpp
   tests/test_interaction.cpp
+  tests/test_hydrostatic_reference.cpp
   tests/test_snapshot.cpp
   tests/test_run_config.cpp
   tests/test_still_water.cpp

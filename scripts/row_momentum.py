@@ -8,7 +8,8 @@ first rows").
 
 Each term is re-evaluated from a snapshot's positions, velocities, densities and pressures with
 the engine's pair formulas (Wendland kernel, Eq. 6 viscosity with run.conf's alpha and
-visc_boundary_factor; no wall guard, which acts along the wall normal). Their sum is printed beside
+visc_boundary_factor, the pressures less run.conf's hydrostatic reference where it has one; no wall
+guard, which acts along the wall normal; the reference's own gradient is vertical). Their sum is printed beside
 the observed rate of change of the row mean u between the window's first and last snapshots, so the
 budget checks itself. Accelerations oscillate acoustically from step to step: write the snapshots
 densely (run.dt_out a few time steps) so that the mean over the window means something.
@@ -25,7 +26,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postproc"))
-from postproc.physics import wendland_2d_grad_factor  # noqa: E402
+from postproc.physics import hydrostatic_reference_pressure, wendland_2d_grad_factor  # noqa: E402
 from postproc.runconf import read_run_conf  # noqa: E402
 from postproc.snapshot import TYPE_CODES, list_snapshots, read_snapshot  # noqa: E402
 
@@ -41,20 +42,29 @@ class PairParams:
     visc_boundary_factor: float
     mass_fluid: float
     mass_boundary: float
+    # the engine's hydrostatic pressure reference (top, blend, rho0 g); None: off (or an older run.conf)
+    reference: tuple[float, float, float] | None = None
 
 
 def read_params(case: Path) -> PairParams:
     conf = read_run_conf(case / "run.conf")
+    ref = None
+    if conf.has("pressure_reference_top") and conf.get_str("pressure_reference_top") != "none":
+        ref = (conf.get_float("pressure_reference_top"), conf.get_float("pressure_reference_blend"),
+               conf.get_float("rho0") * conf.get_float("gravity"))
     return PairParams(*(conf.get_float(k) for k in ("h", "c0", "visc_alpha", "visc_boundary_factor",
-                                                    "mass_fluid", "mass_boundary")))
+                                                    "mass_fluid", "mass_boundary")), reference=ref)
 
 
 def x_accelerations(x: np.ndarray, z: np.ndarray, vx: np.ndarray, vz: np.ndarray, rho: np.ndarray,
                     p: np.ndarray, ptype: np.ndarray, sel: np.ndarray, prm: PairParams) -> np.ndarray:
     """x-acceleration of each particle of `sel` by term (rows TERMS), Eq. (5):
     -sum_b m_b ((p_a + p_b)/(rho_a rho_b) + Pi_ab) grad_a W_ab, grad_a W_ab = F(r) (r_a - r_b),
-    with Pi_ab of Eq. (6) (approaching pairs, c_ab = c0) times visc_boundary_factor for boundary b."""
+    with Pi_ab of Eq. (6) (approaching pairs, c_ab = c0) times visc_boundary_factor for boundary b,
+    and p less the hydrostatic reference P_ref(z) where the run has one."""
     h = prm.h
+    if prm.reference is not None:
+        p = p - hydrostatic_reference_pressure(z, *prm.reference)
     eta2 = 0.01 * h * h
     bnd = ptype == BOUNDARY
     tree = cKDTree(np.c_[x, z])

@@ -64,6 +64,8 @@ probes_file = none
 probe_dt = 0
 wall_guard = 0.1
 mdbc_corrector = off
+pressure_reference_top = none
+pressure_reference_blend = none
 )";
 
 std::string error_of(const std::string& text) {
@@ -93,6 +95,28 @@ TEST(RunConfig, ParsesValidFile) {
   EXPECT_EQ(c.output_fields, (std::vector<std::string>{"x", "z", "vx", "vz", "rho", "p"}));
   EXPECT_EQ(c.threads, 0);
   EXPECT_FALSE(c.mdbc_corrector);
+  EXPECT_FALSE(c.pressure_reference);
+}
+
+// The hydrostatic pressure reference (physics/hydrostatic_reference.h): 'none' for both keys, or
+// a level and a join height > 0; one 'none' without the other is an error naming the key.
+TEST(RunConfig, PressureReferenceKeys) {
+  std::string t = replace_line(kValid, "pressure_reference_top", "pressure_reference_top = 1.288");
+  t = replace_line(t, "pressure_reference_blend", "pressure_reference_blend = 0.212");
+  const RunConfig c = parse_run_config(t, "run.conf");
+  EXPECT_TRUE(c.pressure_reference);
+  EXPECT_DOUBLE_EQ(c.pressure_reference_top, 1.288);
+  EXPECT_DOUBLE_EQ(c.pressure_reference_blend, 0.212);
+  const std::string zero = replace_line(t, "pressure_reference_blend", "pressure_reference_blend = 0");
+  EXPECT_NE(error_of(zero).find("case/run.conf:56: key 'pressure_reference_blend'"), std::string::npos)
+      << error_of(zero);
+  const std::string half = replace_line(kValid, "pressure_reference_blend", "pressure_reference_blend = 0.2");
+  const std::string e = error_of(half);
+  EXPECT_NE(e.find("key 'pressure_reference_blend'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'none' when pressure_reference_top is 'none'"), std::string::npos) << e;
+  const std::string word = replace_line(kValid, "pressure_reference_top", "pressure_reference_top = auto");
+  EXPECT_NE(error_of(word).find("case/run.conf:55: key 'pressure_reference_top'"), std::string::npos)
+      << error_of(word);
 }
 
 TEST(RunConfig, RejectsMissingKey) {
@@ -104,13 +128,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:55:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:57:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:55:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:57:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -135,7 +159,7 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:55:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:57:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {
@@ -204,6 +228,9 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   c.visc_boundary_factor = 0.25;
   c.wall_guard = 0.3;
   c.mdbc_corrector = true;
+  c.pressure_reference = true;
+  c.pressure_reference_top = 1.25;
+  c.pressure_reference_blend = 0.125;
   const RunConfig r = parse_run_config(format_run_config(c), "formatted");
   EXPECT_EQ(format_run_config(r), format_run_config(c));
   EXPECT_TRUE(r.open_boundaries && r.damping && r.outlet_absorption && !r.inlet_absorption);
@@ -213,6 +240,9 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   EXPECT_DOUBLE_EQ(r.visc_boundary_factor, 0.25);
   EXPECT_DOUBLE_EQ(r.wall_guard, 0.3);
   EXPECT_TRUE(r.mdbc_corrector);
+  EXPECT_TRUE(r.pressure_reference);
+  EXPECT_DOUBLE_EQ(r.pressure_reference_top, 1.25);
+  EXPECT_DOUBLE_EQ(r.pressure_reference_blend, 0.125);
   EXPECT_DOUBLE_EQ(r.h, c.h);
   EXPECT_EQ(r.output_fields, c.output_fields);
 }

@@ -23,6 +23,7 @@ GeometryKind = Literal["tank", "flume", "dambreak"]
 DampingComponents = Literal["xz", "z", "x"]
 Absorption = Literal["auto", "flather", "none"]
 InletModel = Literal["auto", "heights", "exact"]
+PressureReferenceMode = Literal["auto", "on", "off"]
 GaugeKind = Literal["eta", "velocity"]
 StartKind = Literal["lattice", "packed"]
 
@@ -76,6 +77,9 @@ class PhysicsConfig:
     # (one ghost gather fewer, measured worse in RMSE(eta): docs/engine.md "Step structure")
     mdbc_corrector: bool = True
     wall_guard: float = 0.1  # kappa: push-back K = kappa c0^2/dp^2 on fluid inside an mDBC wall (0: off)
+    # the still water's hydrostatic pressure taken out of Eq. 5's pair sum (gencase.pressure_reference):
+    # "auto" on for a flume with a sheared current, off otherwise; "on"; "off" (the paper's Eq. 5 as written)
+    pressure_reference: PressureReferenceMode = "auto"
 
 
 @dataclass(frozen=True)

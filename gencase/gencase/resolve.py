@@ -13,6 +13,7 @@ from typing import Optional
 from gencase import config as C
 from gencase.errors import CaseError
 from gencase.inlet import resolve_model
+from gencase.pressure_reference import PressureReference, reference_for
 from gencase.xmlcase import ParsedCase
 
 REL_TOL = 1e-6  # lengths must be whole multiples of dp within this relative tolerance
@@ -53,6 +54,8 @@ class Resolved:
     outlet_strip_end: float = 0.0  # [m]
     outlet_absorption_tau: float = 0.0  # [s]
     inlet_model: str = "heights"  # open_boundary.inlet_model with "auto" resolved (inlet.resolve_model)
+    # physics.pressure_reference resolved (gencase.pressure_reference): None = off
+    pressure_reference: Optional[PressureReference] = None
 
 
 def whole_multiple(value: float, dp: float) -> Optional[int]:
@@ -404,4 +407,6 @@ def resolve(case: ParsedCase) -> Resolved:
         outlet_strip_end=strip_end,
         outlet_absorption_tau=tau_out,
         inlet_model=resolve_model(cfg.open_boundary.inlet_model, cfg.current.kind),
+        pressure_reference=reference_for(cfg.physics.pressure_reference, g.kind, surface, h, cfg.waves,
+                                         cfg.current),
     )

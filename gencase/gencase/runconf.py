@@ -11,7 +11,7 @@ from gencase.resolve import Resolved
 KEYS: tuple[str, ...] = (
     "format", "case_name", "particles_file", "gravity", "rho0", "c0", "eos", "tait_gamma", "dp", "h",
     "mass_fluid", "mass_boundary", "visc_alpha", "visc_boundary_factor", "density_diffusion", "delta", "boundary", "mdbc_det_min",
-    "mdbc_corrector", "wall_guard", "cfl", "still_water_level", "domain_xmin", "domain_xmax", "domain_zmin", "domain_zmax",
+    "mdbc_corrector", "wall_guard", "pressure_reference_top", "pressure_reference_blend", "cfl", "still_water_level", "domain_xmin", "domain_xmax", "domain_zmin", "domain_zmax",
     "rho_min", "rho_max", "t_end", "dt_out", "output_fields", "threads",
     # section 2.1: open boundaries and damping
     "open_boundaries", "inlet_x", "outlet_x", "buffer_layers", "inlet_file", "current_file",
@@ -70,6 +70,8 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
         "mdbc_det_min": _f(ph.mdbc_det_min),
         "mdbc_corrector": "on" if ph.mdbc_corrector else "off",
         "wall_guard": _f(ph.wall_guard),
+        "pressure_reference_top": "none" if res.pressure_reference is None else _f(res.pressure_reference.top),
+        "pressure_reference_blend": "none" if res.pressure_reference is None else _f(res.pressure_reference.blend),
         "cfl": _f(ph.cfl),
         "still_water_level": _f(res.still_water_level),
         "domain_xmin": _f(xmin),

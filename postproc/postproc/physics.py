@@ -27,6 +27,14 @@ def wendland_2d_grad_factor(r: np.ndarray, h: float) -> np.ndarray:
     return -5.0 * alpha_d / (h * h) * np.clip(1.0 - 0.5 * q, 0.0, None) ** 3
 
 
+def hydrostatic_reference_pressure(z: np.ndarray, top: float, blend: float, rho0_g: float) -> np.ndarray:
+    """The engine's hydrostatic pressure reference P_ref(z) of Eq. (5) (engine/src/physics/
+    hydrostatic_reference.h): with s = top - z, rho0 g (s - blend/2) for s >= blend, rho0 g s^2/(2 blend)
+    for 0 < s < blend, 0 above top."""
+    s = top - np.asarray(z, dtype=np.float64)
+    return rho0_g * np.where(s >= blend, s - 0.5 * blend, np.where(s > 0.0, s * s / (2.0 * blend), 0.0))
+
+
 def pressure_from_density(rho: np.ndarray, eos: EosParams) -> np.ndarray:
     """Pressure from density with the run's equation of state.
 

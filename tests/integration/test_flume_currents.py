@@ -11,7 +11,10 @@ Tolerances (issue 4):
   measured 1.2 / 0.7 / 1.4 % on 4a), while the same case with a no-slip bed (visc_boundary_factor 1) is
   off by more than 15 % at mid-domain (measured 33 %: the bed drags the lower layers,
   docs/validation.md "Uniform current: the bed");
-- linear shear: the mean profile within 5 % of |U_s| at every height 0.05 d .. 0.95 d;
+- linear shear: the mean profile within 5 % of |U_s| at every height 0.05 d .. 0.95 d; next to the
+  bed within 1 % with the hydrostatic pressure reference (gencase's default for a sheared current) and more
+  than 2.5 % above the target without it (measured at x = 3 / 5.5 / 8 m: -0.0 / -0.1 / -0.1 % with,
+  +3.1 / +4.0 / +3.1 % without; docs/validation.md "The hydrostatic pressure reference");
 - particle count steady: the fluid count within 3 % of the initial one at every output
   (about 2 particle layers of the 15);
 - mass bookkeeping closes exactly: mass_fluid(t) - mass_fluid(0) = sum(in) - sum(out).
@@ -70,6 +73,11 @@ def sheared(tmp_path_factory) -> Path:
     return run(tmp_path_factory, "test05a_linear_shear_following")
 
 
+@pytest.fixture(scope="module")
+def sheared_without_reference(tmp_path_factory) -> Path:
+    return run(tmp_path_factory, "test05a_linear_shear_following", "physics.pressure_reference=off")
+
+
 def test_uniform_current_depth_mean_within_5_percent(uniform: Path) -> None:
     prof, us = profile(uniform)
     depth_mean = float(prof["u_mean"].mean())
@@ -93,6 +101,24 @@ def test_a_no_slip_bed_drags_the_uniform_current(uniform_no_slip: Path) -> None:
     assert err > 0.15, f"max |mean u - U| / |U| = {err:.3f}\n{prof.to_string()}"
     lowest = prof.sort_values("z").iloc[0]
     assert lowest["u_mean"] < 0.85 * us  # the deficit sits at the bed
+
+
+def near_bed_error(case: Path, x: float) -> float:
+    """(mean u - U_c) / |U_s| at the profile's lowest height at x."""
+    params = KernelParams.from_conf(read_run_conf(case / "run.conf"))
+    prof = mean_current_profile(case, load_reference(case), x, *WINDOW, params)
+    us = json.loads((case / "case.json").read_text())["current"]["surface_velocity"]
+    return float((prof["u_mean"].iloc[0] - prof["u_target"].iloc[0]) / abs(us))
+
+
+def test_the_pressure_reference_takes_out_the_near_bed_excess(sheared: Path,
+                                                              sheared_without_reference: Path) -> None:
+    assert read_run_conf(sheared / "run.conf").get_str("pressure_reference_top") != "none"
+    assert read_run_conf(sheared_without_reference / "run.conf").get_str("pressure_reference_top") == "none"
+    for x in (3.0, X_MID, 8.0):
+        with_ref, without = near_bed_error(sheared, x), near_bed_error(sheared_without_reference, x)
+        assert abs(with_ref) < 0.01, f"x = {x}: {with_ref:+.3f} with the reference"
+        assert without > 0.025, f"x = {x}: {without:+.3f} without it (the lattice's excess)"
 
 
 def test_linear_shear_profile_within_5_percent(sheared: Path) -> None:

@@ -97,3 +97,16 @@ def test_tait_eos_eq11() -> None:
     m = EosParams(rho0=1000.0, c0=20.0, eos="morris")
     small = np.array([1000.01])
     assert pressure_from_density(small, e)[0] == pytest.approx(pressure_from_density(small, m)[0], rel=1e-4)
+
+
+def test_hydrostatic_reference_pressure_matches_its_closed_form_and_is_c1():
+    from postproc.physics import hydrostatic_reference_pressure as pref
+
+    top, blend, rg = 1.2, 0.2, 9810.0
+    assert pref(np.array([1.2, 1.5]), top, blend, rg).tolist() == [0.0, 0.0]
+    assert pref(np.array([0.3]), top, blend, rg)[0] == pytest.approx(rg * (0.9 - 0.1))
+    assert pref(np.array([1.1]), top, blend, rg)[0] == pytest.approx(rg * 0.01 / 0.4)
+    z = np.linspace(0.0, 1.4, 2801)
+    slope = np.gradient(pref(z, top, blend, rg), z)
+    assert np.abs(np.diff(slope)).max() < 0.01 * rg  # no kink: the slope changes smoothly
+    assert slope[z < top - blend - 0.01] == pytest.approx(-rg)

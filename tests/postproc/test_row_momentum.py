@@ -57,3 +57,20 @@ def test_linear_shear_has_no_mean_viscous_force_and_a_free_slip_bed_none():
     grip = R.x_accelerations(x, z, vx, 0 * x, RHO0 + 0 * x, 0 * x, t, near_bed,
                              R.PairParams(**{**PRM.__dict__, "visc_boundary_factor": 1.0}))
     assert grip[3].max() < 0.0  # the bed at rest slows the fluid above it
+
+
+def test_hydrostatic_reference_takes_the_pressure_out_of_a_slid_row():
+    # a row slid by 0.1 dp under the hydrostatic pressure is pushed sideways by 2 p grad C; with the
+    # engine's reference equal to that pressure (top = d + blend/2) the push goes, as in the engine
+    # (HydrostaticReference.TakesThePressureOutOfTheLatticeForce)
+    g, d, blend = 9.81, 1.5, 0.2
+    x, z, t = lattice()
+    row = np.isclose(z, 10.5 * DP)
+    x = np.where(row, x + 0.1 * DP, x)
+    p = RHO0 * g * (d - z)
+    sel = np.where(row & (x > 0.5) & (x < 1.5))[0]
+    plain = R.x_accelerations(x, z, 0 * x, 0 * x, RHO0 + 0 * x, p, t, sel, PRM)
+    ref = R.PairParams(**{**PRM.__dict__, "reference": (d + 0.5 * blend, blend, RHO0 * g)})
+    with_ref = R.x_accelerations(x, z, 0 * x, 0 * x, RHO0 + 0 * x, p, t, sel, ref)
+    assert np.abs(plain[0]).min() > 1e-3 * g
+    assert np.abs(with_ref[0]).max() < 1e-9 * np.abs(plain[0]).min() + 1e-12

@@ -138,7 +138,8 @@ const std::vector<std::string>& run_config_keys() {
       "rho0",          "c0",          "eos",            "tait_gamma",
       "dp",            "h",           "mass_fluid",     "mass_boundary",
       "visc_alpha",    "visc_boundary_factor", "density_diffusion", "delta", "boundary",
-      "mdbc_det_min",  "mdbc_corrector", "wall_guard",  "cfl",         "still_water_level", "domain_xmin",
+      "mdbc_det_min",  "mdbc_corrector", "wall_guard",
+      "pressure_reference_top", "pressure_reference_blend", "cfl",         "still_water_level", "domain_xmin",
       "domain_xmax",   "domain_zmin", "domain_zmax",    "rho_min",
       "rho_max",       "t_end",       "dt_out",         "output_fields",
       "threads",
@@ -225,6 +226,15 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.mdbc_det_min = r.non_negative("mdbc_det_min");
   c.mdbc_corrector = r.choice<bool>("mdbc_corrector", {{"on", true}, {"off", false}});
   c.wall_guard = r.non_negative("wall_guard");
+  if (r.str("pressure_reference_top") == "none") {
+    c.pressure_reference = false;
+    if (r.str("pressure_reference_blend") != "none")
+      r.fail("pressure_reference_blend", "expected 'none' when pressure_reference_top is 'none'");
+  } else {
+    c.pressure_reference = true;
+    c.pressure_reference_top = r.f64("pressure_reference_top");
+    c.pressure_reference_blend = r.positive("pressure_reference_blend");
+  }
   c.cfl = r.positive("cfl");
   if (c.cfl > 1.0) r.fail("cfl", "expected 0 < cfl <= 1");
   c.still_water_level = r.f64("still_water_level");
@@ -337,8 +347,13 @@ std::string format_run_config(const RunConfig& c) {
     << (c.density_diffusion == DiffusionKind::fourtakas ? "fourtakas" : "none")
     << "\ndelta = " << c.delta << "\nboundary = " << (c.boundary == BoundaryKind::mdbc ? "mdbc" : "dbc")
     << "\nmdbc_det_min = " << c.mdbc_det_min
-    << "\nmdbc_corrector = " << on_off(c.mdbc_corrector) << "\nwall_guard = " << c.wall_guard
-    << "\ncfl = " << c.cfl
+    << "\nmdbc_corrector = " << on_off(c.mdbc_corrector) << "\nwall_guard = " << c.wall_guard;
+  if (c.pressure_reference)
+    f << "\npressure_reference_top = " << c.pressure_reference_top
+      << "\npressure_reference_blend = " << c.pressure_reference_blend;
+  else
+    f << "\npressure_reference_top = none\npressure_reference_blend = none";
+  f << "\ncfl = " << c.cfl
     << "\nstill_water_level = " << c.still_water_level << "\ndomain_xmin = " << c.domain_xmin
     << "\ndomain_xmax = " << c.domain_xmax << "\ndomain_zmin = " << c.domain_zmin
     << "\ndomain_zmax = " << c.domain_zmax << "\nrho_min = " << c.rho_min

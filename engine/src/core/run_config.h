@@ -38,6 +38,10 @@ struct RunConfig {
   // mDBC boundary densities also at the corrector's half step (gencase's default); off: once
   // per step, from the state at t^n, kept through the corrector (docs/engine.md "Step structure").
   bool mdbc_corrector = true;
+  // Hydrostatic pressure reference of Eq. (5) (physics/hydrostatic_reference.h): off, or the
+  // level above which it is 0 and the height of its join [m].
+  bool pressure_reference = false;
+  double pressure_reference_top = 0, pressure_reference_blend = 0;
   double cfl = 0;
   double still_water_level = 0;
   double domain_xmin = 0, domain_xmax = 0, domain_zmin = 0, domain_zmax = 0;

@@ -74,7 +74,8 @@ struct InteractionResult {
   std::uint32_t pairs = 0;   // neighbours within 2h
 };
 
-// Fluid-like particle a (types 0, 2, 3): momentum Eq. (5) with Eq. (6), continuity Eq. (9)
+// Fluid-like particle a (types 0, 2, 3): momentum Eq. (5) with Eq. (6) (the pressures less the
+// hydrostatic reference where the run has one, its gradient added exactly: hydrostatic_reference.h), continuity Eq. (9)
 // with density diffusion Eq. (10) between fluid-like particles only. Boundary neighbours
 // contribute pressure, viscosity (v_b = 0) and the continuity term; under mDBC, boundary
 // neighbours closer than the guard radius also the wall guard (wall_guard.h), which pushes a
@@ -85,7 +86,9 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
                                                const CellGridView& G, const Phys& ph) {
   const double xa = P.x[a], za = P.z[a];
   const float deva = P.rho_dev[a];
-  const float vxa = P.vx[a], vza = P.vz[a], pa = P.p[a], ca = P.c[a];
+  const float vxa = P.vx[a], vza = P.vz[a], ca = P.c[a];
+  const HydrostaticReference& pref = ph.pressure_reference;
+  const float pa = P.p[a] - pref.pressure(static_cast<float>(za));  // P_a - P_ref,a
   const float support2 = ph.kernel.support2;
   float ax = 0.f, az = 0.f, dcont = 0.f, ddiff = 0.f, mu_max = 0.f;
   std::uint32_t pairs = 0;
@@ -116,6 +119,7 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
       pb = P.p[b];
       cb = P.c[b];
     }
+    if (pref.on()) pb -= pref.pressure(static_cast<float>(zb));
     const float pi = ph.visc.pi(vr, mu, ca, cb, rhoa, rhob) *
                      (is_fluid_like(tb) ? 1.f : ph.visc_boundary_factor);
     const float coef = momentum_pair_coef(mb, pa, pb, rhoa, rhob, pi, f);
@@ -129,7 +133,8 @@ WCF_HD inline InteractionResult interact_fluid(std::uint32_t a, const ParticleVi
   });
   InteractionResult r;
   r.ax = ax;
-  r.az = az - ph.gravity;
+  // the reference's exact gradient (hydrostatic_reference.h), then gravity
+  r.az = az + pref.upward_gradient(static_cast<float>(za)) / (ph.rho0 + deva) - ph.gravity;
   r.drho = (ph.rho0 + deva) * dcont + ddiff;
   r.mu_max = mu_max;
   r.pairs = pairs;

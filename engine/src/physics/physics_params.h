@@ -12,6 +12,7 @@
 #include "physics/eos.h"
 #include "physics/kernel_wendland.h"
 #include "physics/viscosity.h"
+#include "physics/hydrostatic_reference.h"
 #include "physics/wall_guard.h"
 
 namespace wcf {
@@ -33,6 +34,7 @@ struct Physics {
   float visc_boundary_factor;  // multiplies Pi_ab for fluid-boundary pairs (0: free slip)
   float wall_guard;            // K = kappa c0^2 / dp^2 of wall_guard.h (0: off)
   float wall_guard_r2;         // (0.75 dp)^2: the guard's radius squared (0 when off)
+  HydrostaticReference pressure_reference;  // P_ref of Eq. (5) (hydrostatic_reference.h; off: rho0_g 0)
 };
 
 template <class Eos, class Ddt, BoundaryKind BK>
@@ -52,6 +54,11 @@ Physics<Eos, Ddt, BK> make_physics(const RunConfig& c, const Eos& eos, const Ddt
   p.visc_boundary_factor = static_cast<float>(c.visc_boundary_factor);
   p.wall_guard = static_cast<float>(c.wall_guard * c.c0 * c.c0 / (c.dp * c.dp));
   p.wall_guard_r2 = c.wall_guard > 0 ? static_cast<float>(std::pow(kWallGuardRadius * c.dp, 2)) : 0.f;
+  if (c.pressure_reference) {
+    p.pressure_reference.top = static_cast<float>(c.pressure_reference_top);
+    p.pressure_reference.blend = static_cast<float>(c.pressure_reference_blend);
+    p.pressure_reference.rho0_g = static_cast<float>(c.rho0 * c.gravity);
+  }
   return p;
 }
 
