@@ -2,7 +2,7 @@
 
 The engine takes the still water's hydrostatic pressure out of Eq. (5)'s pair sum below a level
 ``top`` and adds its exact gradient back; above ``top`` the reference is 0, joined to it by a
-quadratic over ``blend`` (docs/physics.md, "The hydrostatic pressure reference"). ``top`` must lie
+quadratic over ``blend`` (docs/engine.md, "Equations"). ``top`` must lie
 at least a kernel support (2h) below the lowest trough, so that no particle whose kernel reaches
 the free surface sees the reference. This module decides it, once, from the case:
 

@@ -1,6 +1,6 @@
 // Hydrostatic pressure reference: the still water's hydrostatic pressure taken out of the
 // momentum equation's pair sum and put back as its exact gradient. Not in the paper
-// (docs/physics.md, "The hydrostatic pressure reference"; measured in docs/validation.md §4).
+// (docs/engine.md, "Equations"; measured in docs/validation.md §4, "The hydrostatic pressure reference").
 //
 // Why: Eq. (5)'s pressure term, -sum_b m_b (P_a + P_b)/(rho_a rho_b) grad_a W_ab, is the pressure
 // gradient plus 2 (P_a/rho_a) grad C_a (C the kernel sum of the particle volumes): an error that
