@@ -52,7 +52,8 @@ CASE_XML = """<?xml version="1.0" encoding="UTF-8"?>
   </gauges>
 </case>
 """
-ENGINE_ARGS = ("--threads", "1", "--progress", "0")
+# a checkpoint at every output time, so that a kill mid-run restarts from one after t = 0
+ENGINE_ARGS = ("--threads", "1", "--progress", "0", "--checkpoint-every", "0")
 N_KILLS = 3
 WALL_COLUMNS = ["wall_s", "steps_per_s", "interactions_per_s"]
 FNV_OFFSET, FNV_PRIME, MASK64 = 0xCBF29CE484222325, 1099511628211, (1 << 64) - 1
@@ -63,6 +64,12 @@ def fnv1a64(data: bytes) -> int:
     for b in data:
         h = ((h ^ b) * FNV_PRIME) & MASK64
     return h
+
+
+def checkpoint_time_step(path: Path) -> tuple[float, int]:
+    """(t, step) of a checkpoint (docs/formats.md section 6: f64 at 56, u64 at 64)."""
+    t, step = struct.unpack_from("<dQ", path.read_bytes(), 56)
+    return t, step
 
 
 def check_checkpoint(path: Path) -> None:
@@ -156,3 +163,37 @@ def test_killed_three_times_restarts_to_the_same_gauges(cases: tuple[Path, Path,
     assert (log_ref["n_created"].iloc[-1] > 0) and (log_ref["n_inactive"].iloc[-1] > 0)
     run_log = (case / "out" / "run.log").read_text()
     assert "restart " in run_log and "finished" in run_log
+
+
+def kill_after_snapshots(case: Path, args: list[str], n: int, timeout: float) -> None:
+    """Run the engine and SIGKILL it once snap_<n>.bin exists (fails if the run ends first)."""
+    proc = subprocess.Popen([str(engine_path()), str(case), *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    target, t0 = case / "out" / f"snap_{n:05d}.bin", time.monotonic()
+    while not target.exists():
+        assert proc.poll() is None, f"the run ended (exit {proc.returncode}) before {target.name}"
+        assert time.monotonic() - t0 < timeout, f"no {target.name} after {timeout:.0f} s"
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+
+
+@pytest.mark.parametrize("every, after_t0", [("0", True), ("1e9", False)])
+def test_checkpoint_every_sets_where_a_killed_run_resumes(cases: tuple[Path, Path, float], tmp_path: Path,
+                                                          every: str, after_t0: bool) -> None:
+    """--checkpoint-every 0: the checkpoint follows every output time; a wall interval longer than
+    the run: only the t = 0 one exists when the run is killed (then --restart redoes the run from
+    t = 0 and still ends with the uninterrupted run's final snapshot)."""
+    ref, _, wall = cases
+    case = gencase(ref.parent / "restart_flume.xml", tmp_path / "case")
+    args = ["--threads", "1", "--progress", "0", "--no-fsync", "--checkpoint-every", every]
+    kill_after_snapshots(case, args, 8, timeout=20 * wall + 30)
+    check_out_complete(case)
+    t, step = checkpoint_time_step(case / "out" / "checkpoint.bin")
+    if after_t0:
+        assert step > 0 and t >= 7 * 0.05 - 1e-9, (t, step)
+    else:
+        assert (t, step) == (0.0, 0), (t, step)
+    run_engine(case, *args, "--restart")
+    last_ref, last = read_snapshot(list_snapshots(ref)[-1]), read_snapshot(list_snapshots(case)[-1])
+    assert last.step == last_ref.step and np.array_equal(last["x"], last_ref["x"])

@@ -1,5 +1,5 @@
 // wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--cell-reach R] [--max-steps N]
-//            [--restart] [--progress S] [--no-fsync]
+//            [--restart] [--progress S] [--checkpoint-every S] [--no-fsync]
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -13,12 +13,13 @@ namespace {
 
 const char* kUsage =
     "usage: wcf-engine CASE_DIR [--backend cpu|cuda] [--threads N] [--cell-reach R]\n"
-    "                  [--max-steps N] [--restart] [--progress S] [--no-fsync]\n"
+    "                  [--max-steps N] [--restart] [--progress S] [--checkpoint-every S]\n"
+    "                  [--no-fsync]\n"
     "\n"
     "Weakly compressible SPH engine of the wave-current flume. Reads CASE_DIR/run.conf and\n"
     "the particle file it names (docs/formats.md), writes CASE_DIR/out/: snap_NNNNN.bin at\n"
-    "t = 0 and every dt_out, run.log, log.csv and checkpoint.bin (the state at the last output\n"
-    "time, for --restart). Every file is written so that a run killed at any instant leaves it\n"
+    "t = 0 and every dt_out, run.log, log.csv and checkpoint.bin (the state at an output time,\n"
+    "for --restart). Every file is written so that a run killed at any instant leaves it\n"
     "complete or absent (docs/reliability.md).\n"
     "\n"
     "  --backend cpu|cuda  backend (default cpu). cuda: the whole time loop on one GPU (sm_90),\n"
@@ -37,6 +38,10 @@ const char* kUsage =
     "                      checkpoint of the other backend continues within round-off\n"
     "  --progress S        a progress line (t of t_end, %, steps/s, wall, ETA) on stderr and in\n"
     "                      run.log every S seconds of wall time (default 30; 0 = none)\n"
+    "  --checkpoint-every S  write checkpoint.bin at an output time once S seconds of wall time\n"
+    "                      have passed since the last one (default 60; 0 = at every output\n"
+    "                      time), and always at t = 0 and at the end or a --max-steps stop;\n"
+    "                      a --restart after a kill redoes at most about S seconds of work\n"
     "  --no-fsync          do not sync outputs to disk: files stay complete or absent when the\n"
     "                      process is killed, not when the machine fails (short test runs)\n"
     "  --help              this text\n"
@@ -109,6 +114,16 @@ int main(int argc, char** argv) {
         return wcf::kExitBadInput;
       }
       opt.progress_s = v;
+    } else if (a == "--checkpoint-every") {
+      const char* s = value("--checkpoint-every");
+      char* end = nullptr;
+      const double v = std::strtod(s, &end);
+      if (*s == '\0' || *end != '\0' || !(v >= 0) || v > 1e9) {
+        std::cerr << "wcf-engine: error: --checkpoint-every: expected seconds >= 0, got '" << s
+                  << "'\n";
+        return wcf::kExitBadInput;
+      }
+      opt.checkpoint_every_s = v;
     } else if (!a.empty() && a[0] == '-') {
       std::cerr << "wcf-engine: error: unknown option '" << a << "'\n" << kUsage;
       return wcf::kExitBadInput;

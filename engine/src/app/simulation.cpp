@@ -437,8 +437,14 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   };
   // After the snapshot and the row of an output time (and at the end): the logs are synced
   // first, so the sizes the checkpoint records are on disk.
-  auto write_ckpt = [&]() {
+  // checkpoint_every_s > 0: at an output time only once that much wall time has passed since
+  // the last one (a full state copy and an fsync'd write per output otherwise cost more than
+  // the snapshot: docs/performance.md "Checkpoints"); the t = 0 and final ones always.
+  double ck_wall = wall_before;  // a restart's own checkpoint counts as the last one
+  std::uint64_t n_ckpt = 0;      // written by this process (the finished line)
+  auto write_ckpt = [&](bool always) {
     if (!solver->supports_restart() || ck_step == solver->step_count()) return;
+    if (!always && opt.checkpoint_every_s > 0 && wall() - ck_wall < opt.checkpoint_every_s) return;
     if (opt.fsync) log->sync();
     if (opt.fsync && !probes.empty()) probe_log.sync();
     Checkpoint c;
@@ -456,6 +462,8 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     c.driver.restarts = restarts;
     write_checkpoint(ck_path, c, opt.fsync);
     ck_step = solver->step_count();
+    ck_wall = wall();
+    ++n_ckpt;
   };
 
   // Progress line (stderr and run.log) every progress_s of wall time.
@@ -488,7 +496,7 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
       sample();
       write_snap();
       write_row();
-      write_ckpt();
+      write_ckpt(true);
     }
     const double tol_out = 1e-9 * cfg.dt_out;
     const double t_stop = cfg.t_end * (1.0 - 1e-12);
@@ -523,18 +531,19 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
         write_snap();
         write_row();
         next_k = static_cast<std::uint64_t>(std::floor((t + tol_out) / cfg.dt_out)) + 1;
-        write_ckpt();
+        write_ckpt(false);
       }
       progress();
     }
     if (last_row_step != solver->step_count()) write_row();
-    write_ckpt();
+    write_ckpt(true);
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "wcf-engine: finished at t = %.6f s after %llu steps, %.2f s wall, %llu "
-                  "snapshots, %.3e interactions/s overall",
+                  "snapshots, %.3e interactions/s overall, %llu checkpoints",
                   solver->time(), static_cast<unsigned long long>(solver->step_count()), wall(),
-                  static_cast<unsigned long long>(n_snap), wall() > 0 ? pairs_total / wall() : 0.0);
+                  static_cast<unsigned long long>(n_snap), wall() > 0 ? pairs_total / wall() : 0.0,
+                  static_cast<unsigned long long>(n_ckpt));
     log->message(buf);
   } catch (const OutputError& e) {
     const std::string msg = std::string("wcf-engine: error: ") + e.what() +

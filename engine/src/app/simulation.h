@@ -29,6 +29,8 @@ struct RunOptions {
   double progress_s = 30;       // wall seconds between progress lines (<= 0: none)
   bool fsync = true;            // sync outputs to disk (false: complete-or-absent after a
                                 // killed process only, not after a machine crash)
+  double checkpoint_every_s = 60;  // wall seconds between checkpoints, each at an output time
+                                   // (0: at every output time); always one at t = 0 and the end
 };
 
 // Reads CASE_DIR/run.conf and its particle file, runs, writes CASE_DIR/out/.
