@@ -369,7 +369,10 @@ def run_task(out: Path, key: str, env: dict[str, str] | None = None) -> int:
             return fail("engine")
         pp = str(bin_dir / "postproc")
         if doc.get("gauges"):
-            if not step("gauges", [pp, "gauges", str(case_dir)]):
+            # a case with in-run probes (run.probe_dt > 0) has its gauge series from them, at the
+            # probe rate, without a pass over the snapshots (postproc compare likewise)
+            probes = float(doc.get("config", {}).get("run", {}).get("probe_dt", 0.0) or 0.0) > 0
+            if not step("gauges", [pp, "gauges", str(case_dir)] + (["--probes"] if probes else [])):
                 return fail("gauges")
             if not step("plot", [pp, "plot", str(case_dir)]):
                 return fail("plot")

@@ -218,7 +218,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
         if f"{comp}_profile" in res:
             _write_csv(res[f"{comp}_profile"], out / f"{comp}_profile.csv")
     p = res["protocol"]
-    extra = {"inlet_x": res.get("inlet_x"), "eta_level_offset_m": res["eta_level_offset_m"],
+    extra = {"series_source": res["series_source"],
+             "inlet_x": res.get("inlet_x"), "eta_level_offset_m": res["eta_level_offset_m"],
              "alt_threshold": res.get("alt_threshold"),
              "eta_level_offset_alt_threshold_m": res.get("eta_level_offset_alt_threshold_m"),
              "eta_profile_time": res["eta_profile"].attrs.get("time") if "eta_profile" in res else None,

@@ -16,7 +16,10 @@ Mid-domain is half of the region before the damping zone (the paper's 5.5 m and 
 
 Profile heights (the paper leaves them open): 40 points evenly from dp above the bed to h below the
 theory's instantaneous surface d + eta(x, t). The RMSE of a profile is normalised by the maximum of
-|theory| at those heights over every snapshot time of the run (the paper's "over all time").
+|theory| at those heights over every time of the eta series (the paper's "over all time").
+
+The eta and velocity-gauge series come from the engine's in-run probes when the case has probes at
+those points (:func:`probe_series`; the same method, equal to round-off), else from the snapshots.
 Mean-current error: max over heights 0.05 d .. 0.95 d of |mean u - U_c| / |U_s|.
 
 Besides the RMSE, :func:`compare_case` returns every data set the paper's figures draw (written as CSV
@@ -40,8 +43,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .gauges import (PAPER_SETTINGS_FRACTION, FluidCloud, SurfaceMethod, surface_profile, surface_profiles,
-                     velocity_at_points)
+from .gauges import (PAPER_SETTINGS_FRACTION, FluidCloud, SurfaceMethod, load_case_gauges, surface_profile,
+                     surface_profiles, velocity_at_points)
+from .probes import case_probes
 from .reference import CaseReference, load_reference, stream_function_eta
 from .rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile
 from .runconf import KernelParams, read_run_conf
@@ -167,6 +171,42 @@ def gauge_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | Non
     return df, v
 
 
+def probe_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | None,
+                 method: SurfaceMethod = SurfaceMethod()) -> tuple[pd.DataFrame, pd.DataFrame | None] | None:
+    """gauge_series from the engine's in-run probes (out/probes.csv) instead of the snapshots, when the
+    case has them: an eta gauge at x and, with vg_z, a velocity gauge at (x, vg_z) (case.json's gauges,
+    to 1e-9 m), sampled by the engine with postproc's default surface method (the engine's probes use
+    it; another --fraction or step needs the snapshots). The probes equal the snapshot gauges of the
+    same steps to round-off (docs/engine.md "Probes"), at the probe rate. None when not available."""
+    if method != SurfaceMethod():
+        return None
+    probes = case_probes(case_dir)
+    if probes is None or len(probes) < 2:
+        return None
+    near = (lambda a, b: a is not None and b is not None and abs(a - b) <= 1e-9)
+    gauges = load_case_gauges(case_dir)
+    eta = next((g for g in gauges if g.kind == "eta" and near(g.x, x) and f"eta:{g.name}" in probes), None)
+    vel = None
+    if vg_z is not None:
+        vel = next((g for g in gauges if g.kind == "velocity" and near(g.x, x) and near(g.z, vg_z)
+                    and f"u:{g.name}" in probes), None)
+        if vel is None:
+            return None
+    if eta is None:
+        return None
+    t = probes["time"].to_numpy()
+    df = pd.DataFrame({"time": t, "eta": probes[f"eta:{eta.name}"].to_numpy()})
+    df["eta_theory"] = ref.eta(x, t)
+    if vel is None:
+        return df, None
+    v = pd.DataFrame({"time": t, "u": probes[f"u:{vel.name}"].to_numpy()})
+    v["u_theory"] = ref.u(x, vg_z, t)
+    v["w"] = probes[f"w:{vel.name}"].to_numpy()
+    v["w_theory"] = ref.w(x, vg_z, t)
+    v.attrs.update(x=x, z=vg_z)
+    return df, v
+
+
 def eta_profile_vs_theory(case_dir: Path, ref: CaseReference, x0: float, x1: float, t: float,
                           params: KernelParams, method: SurfaceMethod = SurfaceMethod(),
                           n: int = 200) -> pd.DataFrame:
@@ -215,16 +255,19 @@ def profile_heights(ref: CaseReference, x: float, t: float, params: KernelParams
 
 
 def velocity_profile_vs_theory(case_dir: Path, ref: CaseReference, x: float, t: float,
-                               component: str, params: KernelParams) -> tuple[pd.DataFrame, float]:
+                               component: str, params: KernelParams,
+                               times: np.ndarray | None = None) -> tuple[pd.DataFrame, float]:
     """Measured and theoretical u or w over depth at the snapshot nearest t; and the normaliser
-    max_{j,t} |theory| over all snapshot times of the run (Eqs. 34-35)."""
+    max_{j,t} |theory| over all times of the run (Eqs. 34-35): ``times`` (compare_case: those of the
+    eta series, the snapshots' or the probes'), by default the snapshot times."""
     snap = read_snapshot(nearest_snapshot(case_dir, t))
     zs = profile_heights(ref, x, snap.time, params)
     u, w = velocity_at_points(snap, np.column_stack([np.full_like(zs, x), zs]), params)
     theory_fn = ref.u if component == "u" else ref.w
     measured = u if component == "u" else w
-    times = np.array([read_snapshot(p).time for p in _snapshots(case_dir)])
-    all_t = theory_fn(x, zs[None, :], times[:, None])
+    if times is None:
+        times = np.array([read_snapshot(p).time for p in _snapshots(case_dir)])
+    all_t = theory_fn(x, zs[None, :], np.asarray(times)[:, None])
     df = pd.DataFrame({"z": zs, component: measured, f"{component}_theory": theory_fn(x, zs, snap.time)})
     df.attrs["time"] = snap.time
     return df, float(np.abs(all_t).max())
@@ -317,7 +360,14 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
     ref = load_reference(case_dir)
     if alt_fraction is not None and alt_fraction == method.fraction:
         alt_fraction = None
-    series, vel = gauge_series(case_dir, ref, protocol.eta_x, protocol.vg_z, params, method, alt_fraction)
+    # the series from the in-run probes where the case has them (no alternative threshold then: the
+    # engine reads one); else from the snapshots
+    from_probes = probe_series(case_dir, ref, protocol.eta_x, protocol.vg_z, method)
+    if from_probes is not None:
+        series, vel = from_probes
+        alt_fraction = None
+    else:
+        series, vel = gauge_series(case_dir, ref, protocol.eta_x, protocol.vg_z, params, method, alt_fraction)
     # a regular wave on still water is also measured against the fully nonlinear wave of the same
     # H and T: the paper's second-order target lacks its amplitude dispersion (docs/validation.md)
     sf = stream_function_eta(case_dir)
@@ -325,6 +375,7 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
         series["eta_stream_function"] = sf(protocol.eta_x, series["time"].to_numpy())
     w = window(series, *protocol.eta_window)
     out: dict = {"protocol": protocol, "eta_series": series,
+                 "series_source": "probes" if from_probes is not None else "snapshots",
                  "rmse_eta": rmse_eta(w["eta"], w["eta_theory"]),
                  "rmse_eta_level_removed": rmse_eta_level_removed(w["eta"], w["eta_theory"]),
                  "eta_level_offset_m": eta_level_offset(w["eta"], w["eta_theory"])}
@@ -345,7 +396,8 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
         out["inlet_x"] = x_in
     if protocol.profile_x is not None:
         for comp, t in (("u", protocol.u_time), ("w", protocol.w_time)):
-            prof, norm = velocity_profile_vs_theory(case_dir, ref, protocol.profile_x, t, comp, params)
+            prof, norm = velocity_profile_vs_theory(case_dir, ref, protocol.profile_x, t, comp, params,
+                                                    series["time"].to_numpy())
             out[f"{comp}_profile"] = prof
             out[f"rmse_v{'x' if comp == 'u' else 'z'}"] = rmse_profile(prof[comp], prof[f"{comp}_theory"], norm)
     return out

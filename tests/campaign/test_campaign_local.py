@@ -86,6 +86,22 @@ def test_summary_collects_rmse_and_runs(tiny):
     assert not (out / "summary.png").exists()   # the figure shows ratios to the paper: none here
 
 
+def test_a_case_with_probes_has_its_series_from_them(tmp_path):
+    """run.probe_dt > 0: the gauges step converts out/probes.csv (postproc gauges --probes) and compare
+    reads its eta and velocity series from the probes; the snapshots (every 0.1 s here) are then
+    needed only for what the probes do not give."""
+    out = tmp_path / "run"
+    r = run_campaign(*WAVE_ARGS, "--set", f"{WAVE}:run.probe_dt=0.05", "--set", f"{WAVE}:run.dt_out=0.1",
+                     "--no-vtk", "--out", str(out))
+    assert r.returncode == 0, r.stdout + r.stderr
+    log = (out / "logs" / f"{WAVE}.log").read_text()
+    assert re.search(r"^== gauges: .*postproc gauges \S+ --probes$", log, re.M), log
+    assert len((out / WAVE / "gauges.csv").read_text().strip().splitlines()) == 1 + 5   # t = 0, 0.05 .. 0.2
+    assert len(list_snapshots(out / WAVE)) == 3
+    meta = json.loads((out / WAVE / "compare" / "meta.json").read_text())
+    assert meta["series_source"] == "probes"
+
+
 def test_resume_skips_done_and_reruns_a_deleted_marker(tiny, tmp_path):
     src, _ = tiny
     out = tmp_path / "run"
