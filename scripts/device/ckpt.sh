@@ -8,7 +8,7 @@
 #     the engine alone with --checkpoint-every 0 (a checkpoint at each of the 641 output times, the
 #     behaviour before 7227c11) and then with the default: the cost of the checkpoints;
 #  3. (CHECK=1) the quick GPU check of the prebuilt engine (parity at cell reach 4, CUDA gtests).
-# usage: [CT=200] [CHECK=1] bash scripts/device/ckpt.sh        (about 110 + 2 x 65 + 190 s)
+# usage: [CT=200] [CHECK=1] [RUNS="0 60"] bash scripts/device/ckpt.sh        (about 110 + 2 x 65 + 190 s)
 set -u
 cd "$(dirname "$0")/../.."
 R=$PWD; O="${OUT:-/tmp/out-ckpt}"; mkdir -p "$O"
@@ -24,7 +24,7 @@ cat "$W"/test03*/compare/rmse.csv 2>/dev/null; grep -h series_source "$W"/test03
 C=/tmp/wcf-ckpt-snap
 PYTHONPATH=$R/gencase python3 -m gencase cases/paper/test03_focused_wave.xml $C --force \
   --set physics.cfl=0.5 --set physics.mdbc_corrector=false > "$O/gencase-snap.txt" 2>&1
-for every in 0 60; do
+for every in ${RUNS:-0 60}; do
   timeout 150 build/engine/wcf-engine $C --backend cuda --progress 0 --checkpoint-every $every \
     > "$O/engine-every$every.txt" 2>&1
   echo "snapshots every 0.05 s, --checkpoint-every $every: rc $? $(grep finished $C/out/run.log | tail -1)"
