@@ -438,8 +438,8 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
   // After the snapshot and the row of an output time (and at the end): the logs are synced
   // first, so the sizes the checkpoint records are on disk.
   // checkpoint_every_s > 0: at an output time only once that much wall time has passed since
-  // the last one (a full state copy and an fsync'd write per output otherwise cost more than
-  // the snapshot: docs/performance.md "Checkpoints"); the t = 0 and final ones always.
+  // the last one (a full state copy and an fsync'd write per output otherwise write more than
+  // the snapshot does: docs/performance.md "Checkpoints"); the t = 0 and final ones always.
   double ck_wall = wall_before;  // a restart's own checkpoint counts as the last one
   std::uint64_t n_ckpt = 0;      // written by this process (the finished line)
   auto write_ckpt = [&](bool always) {
