@@ -160,15 +160,22 @@ def gauge_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | Non
             u, w = velocity_at_points(cloud, np.array([[x, vg_z]]), params)
             vel.append((s.time, float(u[0]), float(w[0])))
     df = pd.DataFrame(rows, columns=["time", "eta"] + (["eta_alt"] if alt_fraction is not None else []))
-    df["eta_theory"] = ref.eta(x, df["time"].to_numpy())
-    if vg_z is None:
-        return df, None
-    v = pd.DataFrame(vel, columns=["time", "u", "w"])
-    t = v["time"].to_numpy()
-    v.insert(2, "u_theory", ref.u(x, vg_z, t))
-    v["w_theory"] = ref.w(x, vg_z, t)
-    v.attrs.update(x=x, z=vg_z)
-    return df, v
+    v = pd.DataFrame(vel, columns=["time", "u", "w"]) if vg_z is not None else None
+    return _with_theory(ref, x, vg_z, df, v)
+
+
+def _with_theory(ref: CaseReference, x: float, vg_z: float | None, eta: pd.DataFrame,
+                 vel: pd.DataFrame | None) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """The measured series (time, eta[, eta_alt]) and (time, u, w) with the theory's columns: eta_theory
+    at x; u_theory, w_theory at (x, vg_z), the velocity frame as time, u, u_theory, w, w_theory."""
+    eta["eta_theory"] = ref.eta(x, eta["time"].to_numpy())
+    if vel is None:
+        return eta, None
+    t = vel["time"].to_numpy()
+    vel.insert(2, "u_theory", ref.u(x, vg_z, t))
+    vel["w_theory"] = ref.w(x, vg_z, t)
+    vel.attrs.update(x=x, z=vg_z)
+    return eta, vel
 
 
 def probe_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | None,
@@ -194,17 +201,10 @@ def probe_series(case_dir: Path, ref: CaseReference, x: float, vg_z: float | Non
             return None
     if eta is None:
         return None
-    t = probes["time"].to_numpy()
-    df = pd.DataFrame({"time": t, "eta": probes[f"eta:{eta.name}"].to_numpy()})
-    df["eta_theory"] = ref.eta(x, t)
-    if vel is None:
-        return df, None
-    v = pd.DataFrame({"time": t, "u": probes[f"u:{vel.name}"].to_numpy()})
-    v["u_theory"] = ref.u(x, vg_z, t)
-    v["w"] = probes[f"w:{vel.name}"].to_numpy()
-    v["w_theory"] = ref.w(x, vg_z, t)
-    v.attrs.update(x=x, z=vg_z)
-    return df, v
+    df = pd.DataFrame({"time": probes["time"], "eta": probes[f"eta:{eta.name}"]})
+    v = (pd.DataFrame({"time": probes["time"], "u": probes[f"u:{vel.name}"], "w": probes[f"w:{vel.name}"]})
+         if vel is not None else None)
+    return _with_theory(ref, x, vg_z, df, v)
 
 
 def eta_profile_vs_theory(case_dir: Path, ref: CaseReference, x0: float, x1: float, t: float,

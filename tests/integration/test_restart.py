@@ -186,8 +186,8 @@ def test_checkpoint_every_sets_where_a_killed_run_resumes(cases: tuple[Path, Pat
     t = 0 and still ends with the uninterrupted run's final snapshot)."""
     ref, _, wall = cases
     case = gencase(ref.parent / "restart_flume.xml", tmp_path / "case")
-    args = ["--threads", "1", "--progress", "0", "--no-fsync", "--checkpoint-every", every]
-    kill_after_snapshots(case, args, 8, timeout=20 * wall + 30)
+    args = ["--threads", "1", "--progress", "0", "--checkpoint-every", every]
+    kill_after_snapshots(case, [*args, "--no-fsync"], 8, timeout=20 * wall + 30)
     check_out_complete(case)
     t, step = checkpoint_time_step(case / "out" / "checkpoint.bin")
     if after_t0:
