@@ -14,8 +14,11 @@ from out/log.csv), wall time and steps.
 Scales: ``device`` (the paper's dp 0.02 m and durations, 10x the paper's 32 s for the long run: a
 script for the 16-core device machine or a workstation), ``small`` (coarse, short: the same ladders
 at dp 0.1 m with the focus moved to 4 s and runs of 5 s, ~100 s a point on one core; the group does not
-focus that early) and ``focus`` (dp 0.1 m, the paper's focus at 16 s, runs to 18 s: ~6 min a point on
-one core). The CI-size checks are tests/stability/.
+focus that early), ``focus`` (dp 0.1 m, the paper's focus at 16 s, runs to 18 s: ~6 min a point on
+one core) and ``mid`` (the focus scale at dp 0.05 m, d/dp = 30: the steepness and opposing ladders
+between the workstation's dp 0.1 and the paper's 0.02, at c0 43.8 m/s, which gives dp 0.05 the
+artificial viscosity alpha h c0 / 8 of dp 0.02 at the paper's 109.6; ~20 min a point on one core). The CI-size
+checks are tests/stability/.
 """
 from __future__ import annotations
 
@@ -225,14 +228,18 @@ def ladders(scale: str = "device") -> dict[str, list[LadderPoint]]:
     """The ladder of each axis. device: the paper's resolution and durations; small: coarse and short
     (the focus moved to 4 s: the group's slow high-frequency components have not arrived, so it does
     not focus); focus: coarse (dp 0.1 m) with the paper's focus at 16 s and the run to 18 s, so the
-    group does focus (the steepness and opposing ladders mean something at a workstation's cost)."""
+    group does focus (the steepness and opposing ladders mean something at a workstation's cost); mid:
+    the focus scale at dp 0.05 m."""
     dev = scale == "device"
-    paper_focus = scale in ("device", "focus")
-    dp = 0.02 if dev else 0.1
-    to = 590.0 if dev else (900.0 if paper_focus else 300.0)
+    paper_focus = scale in ("device", "focus", "mid")
+    dp = {"device": 0.02, "mid": 0.05}.get(scale, 0.1)
+    to = 590.0 if dev else (3600.0 if scale == "mid" else (900.0 if paper_focus else 300.0))
     short = (("run.t_end=18", "run.dt_out=0.1") if paper_focus  # the focus at 16 s and 2 s after it
              else ("waves.t_focus=4", "run.t_end=5", "run.dt_out=0.1"))
-    flume = _flume_dp(dp, 22.0)
+    # mid: c0 43.8 at dp 0.05 has the numerical viscosity alpha h c0 / 8 of dp 0.02 at 109.6 (set first,
+    # so that a point's own constants.c0 wins)
+    c0_mid = ("constants.c0=43.8",) if scale == "mid" else ()
+    flume = (*_flume_dp(dp, 22.0), *c0_mid)
     lad: dict[str, list[LadderPoint]] = {}
     # steep focused waves up to and past breaking (Miche limit H_b = 1.055 m for T_p = 3 s, d = 1.5 m)
     lad["steepness"] = [LadderPoint("steepness", f"A_f={a:g} m", T3, (*flume, f"waves.focus_amplitude={a:g}", *short), to)
@@ -242,7 +249,7 @@ def ladders(scale: str = "device") -> dict[str, list[LadderPoint]]:
     lad["opposing"] = [LadderPoint("opposing", f"U_s={u:g} m/s", T12, (*flume, f"current.surface_velocity={u:g}", *short), to)
                        for u in (-0.09, -0.2, -0.3, -0.39, -0.40, -0.5)]
     # coarse particles: d/dp = 25, 20, 15, 10 on the focused wave
-    lad["coarse"] = [LadderPoint("coarse", f"d/dp={round(1.5 / d)}", T3, (*_flume_dp(d, 22.0), *short), to)
+    lad["coarse"] = [LadderPoint("coarse", f"d/dp={round(1.5 / d)}", T3, (*_flume_dp(d, 22.0), *c0_mid, *short), to)
                      for d in ((0.06, 0.075, 0.1, 0.15) if dev else (0.1, 0.15))]
     # low speed of sound: c0 = k sqrt(g d), k = 20 .. 5, focused wave and still tank
     lad["low_c0"] = [LadderPoint("low_c0", f"c0={k:g}sqrt(gd)={k * SQRT_GD:.1f} m/s", T3,
@@ -343,9 +350,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = p.add_subparsers(dest="cmd", required=True)
     for name in ("list", "run"):
         s = sub.add_parser(name)
-        s.add_argument("--scale", choices=("device", "small", "focus"), default="device")
+        s.add_argument("--scale", choices=("device", "small", "focus", "mid"), default="device")
         s.add_argument("--axes", help="comma-separated: steepness, opposing, coarse, low_c0, cfl, long (default all)")
-        s.add_argument("--match", help="only the points whose label contains this text")
+        s.add_argument("--match", help="only the points whose label contains this text (several: A|B)")
         if name == "run":
             s.add_argument("--out", default=str(ROOT / "run" / "stability"))
             s.add_argument("--engine", default=str(ROOT / "build" / "engine" / "wcf-engine"))
@@ -369,7 +376,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if a not in lad:
             print(f"stability: error: unknown axis {a!r} (have {', '.join(lad)})", file=sys.stderr)
             return 2
-    pts = [pt for a in axes for pt in lad[a] if not args.match or args.match in pt.label]
+    pts = [pt for a in axes for pt in lad[a]
+           if not args.match or any(m in pt.label for m in args.match.split("|"))]
     if args.cmd == "list":
         for pt in pts:
             print(f"{pt.axis:10s} {pt.label:32s} {pt.xml.name} {' '.join(pt.overrides)}")

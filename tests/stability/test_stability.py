@@ -115,3 +115,25 @@ def test_points_run_in_parallel_keep_ladder_order_and_are_written_as_they_end(st
     with open(tmp_path / "stability.csv", newline="", encoding="utf-8") as f:
         assert [r["label"] for r in csv.DictReader(f)] == ["0", "1", "2", "3"]
     assert sorted(p.name for p in (tmp_path / "cases").iterdir()) == ["case2"]
+
+
+def test_mid_scale_runs_dp_005_at_the_dp_002_viscosity_and_a_points_own_c0_wins(stab):
+    """The `mid` scale (docs/stability.md): the paper's focus timing at dp 0.05 m with c0 43.8 m/s, except
+    where the point itself sets c0 (the low-c0 ladder); checked on what gencase reads, not on the text."""
+    def inspect(pt) -> str:
+        sets = [a for o in pt.overrides for a in ("--set", o)]
+        r = subprocess.run([sys.executable, "-m", "gencase", "inspect", str(pt.xml), *sets],
+                           capture_output=True, text=True, env=stab.gencase_env())
+        assert r.returncode == 0, r.stderr
+        return r.stdout
+
+    lad = stab.ladders("mid")
+    steep = next(p for p in lad["steepness"] if p.label == "A_f=0.5 m")
+    out = inspect(steep)
+    assert "c0 = 43.8 m/s" in out and "h = 0.1061 m" in out, out  # h = 1.5 dp at dp 0.05
+    low = next(p for p in lad["low_c0"] if p.label.startswith("c0=5sqrt"))
+    assert "c0 = 19.18 m/s" in inspect(low)
+    # the paper's focus at 16 s is inside every focused point's run
+    assert all("run.t_end=18" in p.overrides for a in ("steepness", "opposing") for p in lad[a])
+    # the focus scale keeps the case's c0
+    assert "c0 = 109.6 m/s" in inspect(next(p for p in stab.ladders("focus")["steepness"] if p.label == "A_f=0.5 m"))
