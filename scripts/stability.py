@@ -268,7 +268,7 @@ def ladders(scale: str = "device") -> dict[str, list[LadderPoint]]:
     # (device: dp 0.06 m, c0 43.8 m/s to fit; the time limit is the whole run's, not 10 minutes)
     long_t = 320.0 if dev else 20.0
     ldp = 0.06 if dev else dp
-    lc0 = ("constants.c0=43.8",) if dev else ()
+    lc0 = ("constants.c0=43.8",) if dev else c0_mid
     lad["long"] = [LadderPoint("long", f"{name} {long_t:g} s", xml,
                                (*_flume_dp(ldp, length), *lc0, f"run.t_end={long_t:g}", "run.dt_out=2"), 20 * to)
                    for name, xml, length in (("current test04a", T4A, 11.0), ("focused+opposing test12", T12, 22.0))]
