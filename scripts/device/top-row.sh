@@ -5,38 +5,43 @@
 # dp 0.02, 22.5 s, three flumes sharing the GPU: the reference as gencase sets it (top = d - 2h), ended
 # at the still level (top = d) and carried through the surface (top = d + blend/2; safe without waves
 # only: a current-only case's surface stays within a few mm). gencase, then run.conf's
-# pressure_reference_top edited, then the engine and postproc compare; prints Fig. 15's top and bed rows.
-# usage: bash scripts/device/top-row.sh                 (about 340 s on an H100)
+# pressure_reference_top (and visc_alpha) edited, then the engine and postproc compare; prints Fig. 15's
+# top and bed rows. VARIANTS: space-separated TOP:ALPHA, TOP one of gencase, still, surface (default
+# "gencase:0.01 still:0.01 surface:0.01"); CASE (default test05a_linear_shear_following).
+# usage: bash scripts/device/top-row.sh                 (about 340 s on an H100 for three variants)
+# (DP, TEND, BACKEND: a quick check elsewhere, e.g. DP=0.1 TEND=1 BACKEND=cpu)
 set -u
 cd "$(dirname "$0")/../.."
 R=$PWD; O="${OUT:-/tmp/out-top}"; mkdir -p "$O"
 export LD_LIBRARY_PATH=$R/lib PYTHONPATH=$R/gencase:$R/postproc
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$O/gpu.txt"; date -u
 W=/tmp/wcf-top; rm -rf "$W"; mkdir -p "$W"
-for v in gencase still surface; do
-  C=$W/$v
-  python3 -m gencase cases/paper/test05a_linear_shear_following.xml "$C" --force --set particles.dp=0.02 \
-    --set run.t_end=22.5 --set run.dt_out=0.25 > "$O/gencase-$v.txt" 2>&1 || { echo "gencase $v failed"; continue; }
+VARIANTS="${VARIANTS:-gencase:0.01 still:0.01 surface:0.01}"
+for v in $VARIANTS; do
+  mode=${v%%:*}; alpha=${v#*:}; n=${mode}_a$alpha; C=$W/$n
+  python3 -m gencase "cases/paper/${CASE:-test05a_linear_shear_following}.xml" "$C" --force --set particles.dp=${DP:-0.02} \
+    --set run.t_end=${TEND:-22.5} --set run.dt_out=0.25 > "$O/gencase-$n.txt" 2>&1 || { echo "gencase $v failed"; continue; }
   top=$(awk -F' = ' '$1=="pressure_reference_top"{print $2}' "$C/run.conf")
   blend=$(awk -F' = ' '$1=="pressure_reference_blend"{print $2}' "$C/run.conf")
-  case $v in
+  case $mode in
     still) new=1.5 ;;
     surface) new=$(python3 -c "print(1.5 + 0.5 * $blend)") ;;
     *) new=$top ;;
   esac
-  sed -i "s/^pressure_reference_top = .*/pressure_reference_top = $new/" "$C/run.conf"
-  echo "$v: pressure_reference_top $top -> $(awk -F' = ' '$1=="pressure_reference_top"{print $2}' "$C/run.conf"), blend $blend"
-  ( timeout 480 build/engine/wcf-engine "$C" --backend cuda --progress 0 > "$O/engine-$v.txt" 2>&1
-    timeout 60 python3 -m postproc compare "$C" > "$O/compare-$v.txt" 2>&1
-    mkdir -p "$O/$v" && cp -r "$C/compare" "$C/run.conf" "$C/out/run.log" "$O/$v/" ) &
+  sed -i -e "s/^pressure_reference_top = .*/pressure_reference_top = $new/" -e "s/^visc_alpha = .*/visc_alpha = $alpha/" "$C/run.conf"
+  echo "$v: pressure_reference_top $top -> $(awk -F' = ' '$1=="pressure_reference_top"{print $2}' "$C/run.conf"), blend $blend, visc_alpha $alpha"
+  ( timeout 480 build/engine/wcf-engine "$C" --backend ${BACKEND:-cuda} --progress 0 > "$O/engine-$n.txt" 2>&1
+    timeout 60 python3 -m postproc compare "$C" > "$O/compare-$n.txt" 2>&1
+    mkdir -p "$O/$n" && cp -r "$C/compare" "$C/run.conf" "$C/case.json" "$C/out/run.log" "$O/$n/" ) &
 done
 wait
-for v in gencase still surface; do
-  echo "== $v: $(grep -h finished "$O/$v/run.log" 2>/dev/null | tail -1)"
-  python3 - "$O/$v/compare/current_sections.csv" <<'PY' || true
-import csv, sys
+for v in $VARIANTS; do
+  mode=${v%%:*}; alpha=${v#*:}; n=${mode}_a$alpha
+  echo "== $v: $(grep -h finished "$O/$n/run.log" 2>/dev/null | tail -1)"
+  python3 - "$O/$n/compare/current_sections.csv" "$O/$n/case.json" <<'PY' || true
+import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-us = 0.15
+us = abs(float(json.load(open(sys.argv[2]))["current"]["surface_velocity"]))
 zs = sorted({float(r["z"]) for r in rows})
 for name, z in (("top", zs[-1]), ("second", zs[-2]), ("bed", zs[0])):
     e = [100 * (float(r["u_mean"]) - float(r["u_target"])) / us for r in rows if float(r["z"]) == z]
