@@ -7,7 +7,11 @@
   <description>Paper test 5b: linear shear opposing.</description>
   <constants g="9.81" rho0="1000" c0="109.6"/>
   <particles dp="0.02"/>
-  <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
+  <!-- alpha 0.0025 (the paper's 0.01) and the pressure reference carried through the surface: at dp 0.02
+       the top rows otherwise lock (-9 % of U_s at z = 0.95 d); with both, Fig. 15's 3 % at every section
+       (docs/validation.md section 4, bullet "The top row, measured") -->
+  <physics eos="morris" boundary="mdbc" visc_alpha="0.0025" density_diffusion="fourtakas" delta="0.1" cfl="0.2"
+           pressure_reference="surface"/>
   <geometry kind="flume" length="11" depth="1.5" height="3"/>
   <current kind="linear" surface_velocity="-0.15"/>
   <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>

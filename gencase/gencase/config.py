@@ -23,7 +23,7 @@ GeometryKind = Literal["tank", "flume", "dambreak"]
 DampingComponents = Literal["xz", "z", "x"]
 Absorption = Literal["auto", "flather", "none"]
 InletModel = Literal["auto", "heights", "exact"]
-PressureReferenceMode = Literal["auto", "on", "off"]
+PressureReferenceMode = Literal["auto", "on", "off", "surface"]
 GaugeKind = Literal["eta", "velocity"]
 StartKind = Literal["lattice", "packed"]
 
@@ -78,7 +78,8 @@ class PhysicsConfig:
     mdbc_corrector: bool = True
     wall_guard: float = 0.1  # kappa: push-back K = kappa c0^2/dp^2 on fluid inside an mDBC wall (0: off)
     # the still water's hydrostatic pressure taken out of Eq. 5's pair sum (gencase.pressure_reference):
-    # "auto" on for a flume with a sheared current, off otherwise; "on"; "off" (the paper's Eq. 5 as written)
+    # "auto" on for a flume with a sheared current, off otherwise; "on"; "off" (the paper's Eq. 5 as written);
+    # "surface": on and carried through the still surface (a current without waves only)
     pressure_reference: PressureReferenceMode = "auto"
 
 

@@ -11,6 +11,13 @@ the free surface sees the reference. This module decides it, once, from the case
   top              d - TROUGH_MARGIN a - 2h   (engine frame, bed at z = 0)
   blend            2h
 
+``surface`` carries it through the still surface instead: top = d + h (half the join above d), so that
+P_ref = rho0 g (d - z) below d - h and the top rows are referenced too. Only a current without waves
+allows it (a trough would leave P_ref above the water). Measured on tests 5a and 5b at dp 0.02
+(docs/validation.md §4, bullet "The top row, measured"): with gencase's end the top rows, unreferenced,
+lock into one block once neighbouring rows have slid half a spacing (-9 % of U_s at the top row); carried
+through the surface they do not, and with alpha 0.0025 both cases are within Fig. 15's 3 % everywhere.
+
 ``auto`` (the default) turns it on for a flume with a sheared current (linear, power law, table), the
 scene it was made for and measured on (docs/validation.md §4, "The hydrostatic pressure reference":
 tests 5a, 9, 11, 12); off for a uniform current (measured worse next to the bed at dp 0.1 over a
@@ -61,6 +68,12 @@ def reference_for(mode: str, geometry_kind: str, depth: float, h: float, wave: W
     """The reference of a case (``mode``: auto, on, off), or None where it is off."""
     if mode == "off":
         return None
+    if mode == "surface":
+        if wave.kind != "none":
+            raise ValueError(f'pressure_reference="surface" carries the reference through the still surface, '
+                             f'which only a current without waves allows; this case has {wave.kind} waves '
+                             f'(use "on" or "auto")')
+        return PressureReference(top=depth + 0.5 * BLEND_H * h, blend=BLEND_H * h)
     if mode == "auto" and not (geometry_kind == "flume" and current.kind in SHEARED_CURRENTS):
         return None
     top = depth - TROUGH_MARGIN * trough_bound(wave) - CLEARANCE_H * h

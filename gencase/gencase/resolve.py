@@ -381,6 +381,10 @@ def resolve(case: ParsedCase) -> Resolved:
     )
     for key, what, value in derived:
         _require(case, key, math.isfinite(value) and value >= 0, f"{what} = {value} is not a finite number")
+    try:
+        reference = reference_for(cfg.physics.pressure_reference, g.kind, surface, h, cfg.waves, cfg.current)
+    except ValueError as e:
+        raise CaseError(str(e), case.origin("physics.pressure_reference")) from None
     return Resolved(
         config=cfg,
         c0=c0,
@@ -407,6 +411,5 @@ def resolve(case: ParsedCase) -> Resolved:
         outlet_strip_end=strip_end,
         outlet_absorption_tau=tau_out,
         inlet_model=resolve_model(cfg.open_boundary.inlet_model, cfg.current.kind),
-        pressure_reference=reference_for(cfg.physics.pressure_reference, g.kind, surface, h, cfg.waves,
-                                         cfg.current),
+        pressure_reference=reference,
     )

@@ -53,10 +53,35 @@ def test_off_where_nothing_is_left_under_the_troughs():
     assert reference_for("on", "flume", d, H, WaveSpec(), SHEAR) is not None
 
 
+def test_surface_carries_it_through_the_still_level_and_refuses_waves():
+    r = reference_for("surface", "flume", D, H, WaveSpec(), SHEAR)
+    assert r is not None
+    assert r.top == pytest.approx(D + 0.5 * BLEND_H * H) and r.blend == pytest.approx(BLEND_H * H)
+    # below the join P_ref is the still water's rho0 g (d - z) itself: the constant left over is zero
+    assert r.top - 0.5 * r.blend == pytest.approx(D)
+    with pytest.raises(ValueError, match="without waves.*regular waves"):
+        reference_for("surface", "flume", D, H, WaveSpec(kind="regular", height=0.1, period=2.0), SHEAR)
+
+
+def test_surface_with_waves_is_a_case_error_naming_the_attribute(tmp_path, run_cli):
+    out = tmp_path / "t9"
+    rc, _, err = run_cli(str(ROOT / "cases/paper/test09_focused_linear_following.xml"), str(out),
+                         "--set", "particles.dp=0.1", "--set", "physics.pressure_reference=surface")
+    assert rc != 0 and "physics.pressure_reference" in err and "focused waves" in err, err
+    assert not out.exists()
+
+
 def test_run_conf_carries_it(tmp_path, run_cli):
+    case = tmp_path / "t5a_case"
+    rc, _, err = run_cli(str(ROOT / "cases/paper/test05a_linear_shear_following.xml"), str(case),
+                         "--set", "particles.dp=0.05")
+    assert rc == 0, err
+    conf = parse_run_conf((case / "run.conf").read_text())
+    h = float(conf["h"])
+    assert float(conf["pressure_reference_top"]) == pytest.approx(1.5 + 0.5 * BLEND_H * h)  # the case's "surface"
     out = tmp_path / "t5a"
     rc, _, err = run_cli(str(ROOT / "cases/paper/test05a_linear_shear_following.xml"), str(out),
-                         "--set", "particles.dp=0.05")
+                         "--set", "particles.dp=0.05", "--set", "physics.pressure_reference=on")
     assert rc == 0, err
     conf = parse_run_conf((out / "run.conf").read_text())
     h = float(conf["h"])

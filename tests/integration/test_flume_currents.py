@@ -70,7 +70,10 @@ def uniform_no_slip(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def sheared(tmp_path_factory) -> Path:
-    return run(tmp_path_factory, "test05a_linear_shear_following")
+    # gencase's end of the reference and the paper's alpha, as measured at this dp (the case itself now
+    # carries the reference through the surface with alpha 0.0025, measured at dp 0.02)
+    return run(tmp_path_factory, "test05a_linear_shear_following", "physics.pressure_reference=on",
+               "physics.visc_alpha=0.01")
 
 
 @pytest.fixture(scope="module")
