@@ -78,7 +78,8 @@ def sheared(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def sheared_without_reference(tmp_path_factory) -> Path:
-    return run(tmp_path_factory, "test05a_linear_shear_following", "physics.pressure_reference=off")
+    return run(tmp_path_factory, "test05a_linear_shear_following", "physics.pressure_reference=off",
+               "physics.visc_alpha=0.01")
 
 
 def test_uniform_current_depth_mean_within_5_percent(uniform: Path) -> None:
