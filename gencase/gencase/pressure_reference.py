@@ -65,7 +65,8 @@ def trough_bound(wave: WaveSpec) -> float:
 
 def reference_for(mode: str, geometry_kind: str, depth: float, h: float, wave: WaveSpec,
                   current: CurrentSpec) -> Optional[PressureReference]:
-    """The reference of a case (``mode``: auto, on, off), or None where it is off."""
+    """The reference of a case (``mode``: auto, on, off, surface), or None where it is off; ValueError for
+    ``surface`` with waves."""
     if mode == "off":
         return None
     if mode == "surface":
