@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
-# One device call (from a bundle of scripts/device-bundle): is test 5a's top-row deficit at dp 0.02
-# (-9 % of U_s at x = 5.5 m, the same with alpha 0.01 and 0.0025; docs/validation.md §4, "At dp 0.02 the
-# top row does not follow alpha") the part of the column above the pressure reference's end? Test 5a at
-# dp 0.02, 22.5 s, three flumes sharing the GPU: the reference as gencase sets it (top = d - 2h), ended
-# at the still level (top = d) and carried through the surface (top = d + blend/2; safe without waves
-# only: a current-only case's surface stays within a few mm). gencase, then run.conf's
-# pressure_reference_top (and visc_alpha) edited, then the engine and postproc compare; prints Fig. 15's
-# top and bed rows. VARIANTS: space-separated TOP:ALPHA, TOP one of gencase, still, surface (default
-# "gencase:0.01 still:0.01 surface:0.01"); CASE (default test05a_linear_shear_following).
+# One device call (from a bundle of scripts/device-bundle): test 5a's (or CASE's) mean current profile at
+# dp 0.02, 22.5 s, several flumes sharing the GPU, with the pressure reference ended at different heights
+# and a chosen alpha (docs/validation.md §4, bullet "The top row, measured"). VARIANTS: space-separated
+# TOP:ALPHA (default "gencase:0.01 still:0.01 surface:0.01"), TOP one of
+#   gencase   the end 2h under the trough (top = d - 2h; physics.pressure_reference=on)
+#   still     "on", then run.conf's top moved to the still level (top = d)
+#   surface   carried through the surface (top = d + h; gencase's "surface", a case without waves only)
+# gencase, the engine and postproc compare; prints Fig. 15's top, second and bed rows.
 # usage: bash scripts/device/top-row.sh                 (about 340 s on an H100 for three variants)
 # (DP, TEND, BACKEND: a quick check elsewhere, e.g. DP=0.1 TEND=1 BACKEND=cpu)
 set -u
@@ -19,17 +18,15 @@ W=/tmp/wcf-top; rm -rf "$W"; mkdir -p "$W"
 VARIANTS="${VARIANTS:-gencase:0.01 still:0.01 surface:0.01}"
 for v in $VARIANTS; do
   mode=${v%%:*}; alpha=${v#*:}; n=${mode}_a$alpha; C=$W/$n
+  ref=on; [ "$mode" = surface ] && ref=surface
   python3 -m gencase "cases/paper/${CASE:-test05a_linear_shear_following}.xml" "$C" --force --set particles.dp=${DP:-0.02} \
-    --set run.t_end=${TEND:-22.5} --set run.dt_out=0.25 > "$O/gencase-$n.txt" 2>&1 || { echo "gencase $v failed"; continue; }
-  top=$(awk -F' = ' '$1=="pressure_reference_top"{print $2}' "$C/run.conf")
-  blend=$(awk -F' = ' '$1=="pressure_reference_blend"{print $2}' "$C/run.conf")
-  case $mode in
-    still) new=1.5 ;;
-    surface) new=$(python3 -c "print(1.5 + 0.5 * $blend)") ;;
-    *) new=$top ;;
-  esac
-  sed -i -e "s/^pressure_reference_top = .*/pressure_reference_top = $new/" -e "s/^visc_alpha = .*/visc_alpha = $alpha/" "$C/run.conf"
-  echo "$v: pressure_reference_top $top -> $(awk -F' = ' '$1=="pressure_reference_top"{print $2}' "$C/run.conf"), blend $blend, visc_alpha $alpha"
+    --set run.t_end=${TEND:-22.5} --set run.dt_out=0.25 --set physics.pressure_reference=$ref \
+    --set physics.visc_alpha=$alpha > "$O/gencase-$n.txt" 2>&1 || { echo "gencase $v failed"; continue; }
+  if [ "$mode" = still ]; then
+    d=$(awk -F' = ' '$1=="still_water_level"{print $2}' "$C/run.conf")
+    sed -i "s/^pressure_reference_top = .*/pressure_reference_top = $d/" "$C/run.conf"
+  fi
+  echo "$v: pressure_reference_top $(awk -F' = ' '$1=="pressure_reference_top"{print $2}' "$C/run.conf"), blend $(awk -F' = ' '$1=="pressure_reference_blend"{print $2}' "$C/run.conf"), visc_alpha $alpha"
   ( timeout 480 build/engine/wcf-engine "$C" --backend ${BACKEND:-cuda} --progress 0 > "$O/engine-$n.txt" 2>&1
     timeout 60 python3 -m postproc compare "$C" > "$O/compare-$n.txt" 2>&1
     mkdir -p "$O/$n" && cp -r "$C/compare" "$C/run.conf" "$C/case.json" "$C/out/run.log" "$O/$n/" ) &
