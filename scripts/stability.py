@@ -33,7 +33,7 @@ import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -361,6 +361,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             s.add_argument("--keep", action="store_true", help="keep the case directories (default: only failed ones)")
             s.add_argument("--jobs", type=int, default=1,
                            help="points run at once (default 1); on one GPU several small points share it")
+            s.add_argument("--timeout", type=float, default=None, metavar="S",
+                           help="each point's wall-clock limit in seconds, past which it is killed and called "
+                                "'hang' (default: the scale's, 590 s a point at --scale device to fit one device "
+                                "call; a CPU runs those points far slower)")
     b = sub.add_parser("blocking")
     b.add_argument("--case", default=str(T12))
     b.add_argument("--lo", type=float, default=-0.09)
@@ -382,6 +386,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         for pt in pts:
             print(f"{pt.axis:10s} {pt.label:32s} {pt.xml.name} {' '.join(pt.overrides)}")
         return 0
+    if args.timeout is not None:
+        if not args.timeout > 0:
+            print("stability: error: --timeout must be a positive number of seconds", file=sys.stderr)
+            return 2
+        pts = [replace(pt, timeout_s=args.timeout) for pt in pts]
     out = Path(args.out).resolve()
     work = out / "cases"
     work.mkdir(parents=True, exist_ok=True)

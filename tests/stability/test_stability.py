@@ -137,3 +137,18 @@ def test_mid_scale_runs_dp_005_at_the_dp_002_viscosity_and_a_points_own_c0_wins(
     assert all("run.t_end=18" in p.overrides for a in ("steepness", "opposing") for p in lad[a])
     # the focus scale keeps the case's c0
     assert "c0 = 109.6 m/s" in inspect(next(p for p in stab.ladders("focus")["steepness"] if p.label == "A_f=0.5 m"))
+
+
+def test_timeout_option_sets_every_points_limit_and_refuses_nonsense(stab, tmp_path, monkeypatch):
+    """`run --timeout S` replaces the scale's per-point limit (590 s at --scale device, sized for one
+    device call) so the same points can run on a slower machine without being killed as 'hang'."""
+    seen: list = []
+    monkeypatch.setattr(stab, "run_points", lambda pts, *a, **k: seen.extend(pts) or [])
+    base = ["run", "--scale", "device", "--axes", "coarse", "--out", str(tmp_path)]
+    assert stab.main([*base, "--timeout", "7200"]) == 0
+    assert len(seen) == 4 and all(p.timeout_s == 7200.0 for p in seen)
+    seen.clear()
+    assert stab.main(base) == 0
+    assert len(seen) == 4 and all(p.timeout_s == 590.0 for p in seen)
+    seen.clear()
+    assert stab.main([*base, "--timeout", "0"]) == 2 and not seen
