@@ -8,9 +8,11 @@
 #   still     "on", then run.conf's top moved to the still level (top = d)
 #   surface   carried through the surface (top = d + h; gencase's "surface", a case without waves only)
 # gencase, the engine (ET s at most, default 480) and postproc compare; prints Fig. 15's top, second and bed rows.
-# usage: bash scripts/device/top-row.sh                 (about 340 s on an H100 for three variants)
-# (DP, TEND, BACKEND: a quick check elsewhere, e.g. DP=0.1 TEND=2 BACKEND=cpu (compare wants 2 snapshots a quarter); WORK: the scratch folder,
-# distinct for two cases in one call: CASE=a WORK=/tmp/a OUT=$OUT/a bash ... & CASE=b WORK=/tmp/b ... & wait)
+# usage: bash scripts/device/top-row.sh      (about 340 s on an H100 for three variants; four flumes, two
+#                                             cases of two, about 390 s on an H200)
+# DP, TEND, BACKEND: a quick check elsewhere, e.g. DP=0.1 TEND=2 BACKEND=cpu (compare wants 2 snapshots a
+# quarter). WORK: the scratch folder, distinct for two cases in one call:
+#   CASE=a WORK=/tmp/a OUT=$OUT/a bash ... & CASE=b WORK=/tmp/b OUT=$OUT/b bash ... & wait
 set -u
 cd "$(dirname "$0")/../.."
 R=$PWD; O="${OUT:-/tmp/out-top}"; mkdir -p "$O"
