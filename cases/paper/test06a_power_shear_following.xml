@@ -9,8 +9,8 @@
   <particles dp="0.02"/>
   <!-- alpha 0.0025 (the paper's 0.01), the pressure reference carried through the surface and a bed at a
        tenth of the viscosity (visc_boundary_factor 0.1, a partial slip): at dp 0.02 the no-slip bed slows the
-       1/3 power law's bed row by 11-15 % of U_s; with these, Fig. 15's 3 % at every section (measured at
-       dp 0.02 only; docs/validation.md section 4, bullet "The power law's bed row, measured") -->
+       1/3 power law's bed row by 11-15 % of U_s; with these, Fig. 15's 3 % at every section (calibrated at
+       dp 0.02; docs/validation.md section 4, bullet "The power law's bed row, measured") -->
   <physics eos="morris" boundary="mdbc" visc_alpha="0.0025" visc_boundary_factor="0.1" density_diffusion="fourtakas"
            delta="0.1" cfl="0.2" pressure_reference="surface"/>
   <geometry kind="flume" length="11" depth="1.5" height="3"/>
