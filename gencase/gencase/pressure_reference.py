@@ -17,6 +17,8 @@ allows it (a trough would leave P_ref above the water). Measured on tests 5a and
 (docs/validation.md §4, bullet "The top row, measured"): with gencase's end the top rows, unreferenced,
 lock into one block once neighbouring rows have slid half a spacing (-9 % of U_s at the top row); carried
 through the surface they do not, and with alpha 0.0025 both cases are within Fig. 15's 3 % everywhere.
+Tests 6a and 6b (the 1/3 power law) use it too, with a partial-slip bed (visc_boundary_factor 0.1;
+bullet "The power law's bed row, measured").
 
 ``auto`` (the default) turns it on for a flume with a sheared current (linear, power law, table), the
 scene it was made for and measured on (docs/validation.md §4, "The hydrostatic pressure reference":
