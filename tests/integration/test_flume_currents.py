@@ -15,6 +15,12 @@ Tolerances (issue 4):
   bed within 1 % with the hydrostatic pressure reference (gencase's default for a sheared current) and more
   than 2.5 % above the target without it (measured at x = 3 / 5.5 / 8 m: -0.0 / -0.1 / -0.1 % with,
   +3.1 / +4.0 / +3.1 % without; docs/validation.md "The hydrostatic pressure reference");
+- power-law shear (tests 6a/6b, the cases' settings: the reference through the surface, alpha 0.0025,
+  the bed at a tenth of the viscosity): the profile within 3 % of |U_s| at every height at x = 3, 5.5
+  and 8 m and the bed row within 1 %, while the same flow over a no-slip bed (visc_boundary_factor 1)
+  is more than 4 % slow at the bed row (measured on 6a at x = 3 / 5.5 / 8 m: max 1.4 / 1.3 / 1.4 %, bed
+  row +0.2 % with the partial slip; bed row -5.4 / -5.1 / -5.4 % no-slip; 12 s of engine a run on one
+  thread; docs/validation.md "The power law's bed row, measured" for dp 0.02);
 - particle count steady: the fluid count within 3 % of the initial one at every output
   (about 2 particle layers of the 15);
 - mass bookkeeping closes exactly: mass_fluid(t) - mass_fluid(0) = sum(in) - sum(out).
@@ -82,6 +88,16 @@ def sheared_without_reference(tmp_path_factory) -> Path:
                "physics.visc_alpha=0.01")
 
 
+@pytest.fixture(scope="module", params=["test06a_power_shear_following", "test06b_power_shear_opposing"])
+def power_law(request, tmp_path_factory) -> Path:
+    return run(tmp_path_factory, request.param)
+
+
+@pytest.fixture(scope="module")
+def power_law_no_slip(tmp_path_factory) -> Path:
+    return run(tmp_path_factory, "test06a_power_shear_following", "physics.visc_boundary_factor=1")
+
+
 def test_uniform_current_depth_mean_within_5_percent(uniform: Path) -> None:
     prof, us = profile(uniform)
     depth_mean = float(prof["u_mean"].mean())
@@ -129,6 +145,28 @@ def test_linear_shear_profile_within_5_percent(sheared: Path) -> None:
     prof, us = profile(sheared)
     err = current_error(prof, us)
     assert err < 0.05, f"max |mean u - U_c| / |U_s| = {err:.3f}\n{prof.to_string()}"
+
+
+def test_power_law_profile_within_3_percent_with_the_partial_slip_bed(power_law: Path) -> None:
+    assert json.loads((power_law / "case.json").read_text())["config"]["physics"]["visc_boundary_factor"] == 0.1
+    params = KernelParams.from_conf(read_run_conf(power_law / "run.conf"))
+    ref = load_reference(power_law)
+    us = json.loads((power_law / "case.json").read_text())["current"]["surface_velocity"]
+    for x in (3.0, X_MID, 8.0):
+        prof = mean_current_profile(power_law, ref, x, *WINDOW, params)
+        err = current_error(prof, us)
+        assert err < 0.03, f"x = {x}: max |mean u - U_c| / |U_s| = {err:.3f}\n{prof.to_string()}"
+        assert abs(near_bed_error(power_law, x)) < 0.01, prof.to_string()
+
+
+def test_a_no_slip_bed_slows_the_power_laws_bed_row(power_law_no_slip: Path) -> None:
+    for x in (3.0, X_MID, 8.0):
+        # 6a's current follows (U_s > 0): slow is below the target
+        assert near_bed_error(power_law_no_slip, x) < -0.04, f"x = {x}"
+
+
+def test_power_law_count_steady_and_mass_balance_exact(power_law: Path) -> None:
+    check_count_and_mass_balance(power_law)
 
 
 def check_count_and_mass_balance(case: Path) -> None:
