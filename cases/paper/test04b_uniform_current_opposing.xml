@@ -8,9 +8,13 @@
   <constants g="9.81" rho0="1000" c0="109.6"/>
   <particles dp="0.02"/>
   <!-- free-slip bed (visc_boundary_factor 0): the theory's uniform current is inviscid; a no-slip bed
-       drags it to a 44 % deficit at the bed within 8 s (test 4a, dp 0.05; docs/validation.md) -->
+       drags it to a 44 % deficit at the bed within 8 s (test 4a, dp 0.05; docs/validation.md). The
+       pressure reference on (gencase's `auto` leaves it off for a uniform current): at dp 0.02 over the
+       paper's 32 s 4a and 4b are within 1.6 % at every section of Fig. 15 with it (4a next to the outlet
+       4.3 % without it, 16 s); at dp 0.1 it is worse near the bed (docs/validation.md section 4, bullet
+       "The paper's 32 s") -->
   <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"
-           visc_boundary_factor="0"/>
+           visc_boundary_factor="0" pressure_reference="on"/>
   <geometry kind="flume" length="11" depth="1.5" height="3"/>
   <current kind="uniform" surface_velocity="-0.10"/>
   <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>

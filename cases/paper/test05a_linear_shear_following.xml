@@ -7,10 +7,11 @@
   <description>Paper test 5a: linear shear following.</description>
   <constants g="9.81" rho0="1000" c0="109.6"/>
   <particles dp="0.02"/>
-  <!-- alpha 0.0025 (the paper's 0.01) and the pressure reference carried through the surface: at dp 0.02
-       the top rows otherwise lock (-9 % of U_s at z = 0.95 d); with both, Fig. 15's 3 % at every section
-       (docs/validation.md section 4, bullet "The top row, measured") -->
-  <physics eos="morris" boundary="mdbc" visc_alpha="0.0025" density_diffusion="fourtakas" delta="0.1" cfl="0.2"
+  <!-- the pressure reference carried through the surface: at dp 0.02 the top rows otherwise lock (-9 % of
+       U_s at z = 0.95 d); alpha 0.001 (the paper's 0.01): the stress-free surface diffuses the shear away
+       from the top row as sqrt(nu t), so over the paper's 32 s alpha 0.0025 leaves it 3.8 % off and 0.001
+       2.1 % (Fig. 15's 3 % at every section; docs/validation.md section 4, bullet "The paper's 32 s") -->
+  <physics eos="morris" boundary="mdbc" visc_alpha="0.001" density_diffusion="fourtakas" delta="0.1" cfl="0.2"
            pressure_reference="surface"/>
   <geometry kind="flume" length="11" depth="1.5" height="3"/>
   <current kind="linear" surface_velocity="0.15"/>

@@ -16,9 +16,10 @@ P_ref = rho0 g (d - z) below d - h and the top rows are referenced too. Only a c
 allows it (a trough would leave P_ref above the water). Measured on tests 5a and 5b at dp 0.02
 (docs/validation.md §4, bullet "The top row, measured"): with gencase's end the top rows, unreferenced,
 lock into one block once neighbouring rows have slid half a spacing (-9 % of U_s at the top row); carried
-through the surface they do not, and with alpha 0.0025 both cases are within Fig. 15's 3 % everywhere.
-Tests 6a and 6b (the 1/3 power law) use it too, with a partial-slip bed (visc_boundary_factor 0.1;
-bullet "The power law's bed row, measured").
+through the surface they do not, and with alpha 0.001 both cases are within Fig. 15's 3 % everywhere over
+the paper's 32 s (bullet "The paper's 32 s, measured"). Tests 6a and 6b (the 1/3 power law) use it too,
+with alpha 0.0025 and a partial-slip bed (visc_boundary_factor 0.1; bullet "The power law's bed row,
+measured"). Tests 4a and 4b (uniform) set ``on``: measured better at dp 0.02, worse at dp 0.1.
 
 ``auto`` (the default) turns it on for a flume with a sheared current (linear, power law, table), the
 scene it was made for and measured on (docs/validation.md §4, "The hydrostatic pressure reference":

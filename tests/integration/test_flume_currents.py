@@ -6,8 +6,9 @@ dp = 0.02 m and 109.6 m/s, for 6 s, mean over the window 2-6 s (after the spin-u
 ~1 s). Measured at mid-domain, x = 5.5 m, with the first-order corrected velocity gauge.
 
 Tolerances (issue 4):
-- uniform current: the depth-mean u within 5 % of the target; with the cases' free-slip bed the
-  profile within 3 % of U at every height at x = 3, 5.5 and 8 m (issue 6's Fig. 15 criterion;
+- uniform current: the depth-mean u within 5 % of the target; with the cases' free-slip bed and without
+  the pressure reference (the cases turn it on, measured at dp 0.02; at this dp it is worse, +3.9 % at the
+  bed) the profile within 3 % of U at every height at x = 3, 5.5 and 8 m (issue 6's Fig. 15 criterion;
   measured 1.2 / 0.7 / 1.4 % on 4a), while the same case with a no-slip bed (visc_boundary_factor 1) is
   off by more than 15 % at mid-domain (measured 33 %: the bed drags the lower layers,
   docs/validation.md "Uniform current: the bed");
@@ -63,21 +64,27 @@ def log(case: Path) -> pd.DataFrame:
     return pd.read_csv(case / "out" / "log.csv")
 
 
+# The uniform-current cases turn the pressure reference on, measured at dp 0.02; at this dp it is worse
+# next to the bed (4a / 4b at x = 5.5 m: +3.9 / -4.0 % with it, within 1.2 % without), so it is off here.
+UNIFORM_AT_THIS_DP = ("physics.pressure_reference=off",)
+
+
 @pytest.fixture(scope="module", params=["test04a_uniform_current_following",
                                         "test04b_uniform_current_opposing"])
 def uniform(request, tmp_path_factory) -> Path:
-    return run(tmp_path_factory, request.param)
+    return run(tmp_path_factory, request.param, *UNIFORM_AT_THIS_DP)
 
 
 @pytest.fixture(scope="module")
 def uniform_no_slip(tmp_path_factory) -> Path:
-    return run(tmp_path_factory, "test04a_uniform_current_following", "physics.visc_boundary_factor=1")
+    return run(tmp_path_factory, "test04a_uniform_current_following", "physics.visc_boundary_factor=1",
+               *UNIFORM_AT_THIS_DP)
 
 
 @pytest.fixture(scope="module")
 def sheared(tmp_path_factory) -> Path:
     # gencase's end of the reference and the paper's alpha, as measured at this dp (the case itself now
-    # carries the reference through the surface with alpha 0.0025, measured at dp 0.02)
+    # carries the reference through the surface with alpha 0.001, measured at dp 0.02)
     return run(tmp_path_factory, "test05a_linear_shear_following", "physics.pressure_reference=on",
                "physics.visc_alpha=0.01")
 
