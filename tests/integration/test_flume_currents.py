@@ -65,7 +65,7 @@ def log(case: Path) -> pd.DataFrame:
 
 
 # The uniform-current cases turn the pressure reference on, measured at dp 0.02; at this dp it is worse
-# next to the bed (4a / 4b at x = 5.5 m: +3.9 / -4.0 % with it, within 1.2 % without), so it is off here.
+# next to the bed (4a / 4b at x = 5.5 m: +3.9 / -4.0 % with it; 4a within 1.4 % without), so it is off here.
 UNIFORM_AT_THIS_DP = ("physics.pressure_reference=off",)
 
 
@@ -155,7 +155,8 @@ def test_linear_shear_profile_within_5_percent(sheared: Path) -> None:
 
 
 def test_power_law_profile_within_3_percent_with_the_partial_slip_bed(power_law: Path) -> None:
-    assert json.loads((power_law / "case.json").read_text())["config"]["physics"]["visc_boundary_factor"] == 0.1
+    physics = json.loads((power_law / "case.json").read_text())["config"]["physics"]
+    assert physics["visc_boundary_factor"] == 0.1
     params = KernelParams.from_conf(read_run_conf(power_law / "run.conf"))
     ref = load_reference(power_law)
     us = json.loads((power_law / "case.json").read_text())["current"]["surface_velocity"]
