@@ -130,12 +130,17 @@ def test_a_no_slip_bed_drags_the_uniform_current(uniform_no_slip: Path) -> None:
     assert lowest["u_mean"] < 0.85 * us  # the deficit sits at the bed
 
 
+def bed_row_error(prof: pd.DataFrame, us: float) -> float:
+    """(mean u - U_c) / |U_s| at a mean profile's lowest height."""
+    return float((prof["u_mean"].iloc[0] - prof["u_target"].iloc[0]) / abs(us))
+
+
 def near_bed_error(case: Path, x: float) -> float:
-    """(mean u - U_c) / |U_s| at the profile's lowest height at x."""
+    """bed_row_error of the case's mean profile at x."""
     params = KernelParams.from_conf(read_run_conf(case / "run.conf"))
     prof = mean_current_profile(case, load_reference(case), x, *WINDOW, params)
     us = json.loads((case / "case.json").read_text())["current"]["surface_velocity"]
-    return float((prof["u_mean"].iloc[0] - prof["u_target"].iloc[0]) / abs(us))
+    return bed_row_error(prof, us)
 
 
 def test_the_pressure_reference_takes_out_the_near_bed_excess(sheared: Path,
@@ -164,7 +169,7 @@ def test_power_law_profile_within_3_percent_with_the_partial_slip_bed(power_law:
         prof = mean_current_profile(power_law, ref, x, *WINDOW, params)
         err = current_error(prof, us)
         assert err < 0.03, f"x = {x}: max |mean u - U_c| / |U_s| = {err:.3f}\n{prof.to_string()}"
-        assert abs(near_bed_error(power_law, x)) < 0.01, prof.to_string()
+        assert abs(bed_row_error(prof, us)) < 0.01, f"x = {x}\n{prof.to_string()}"
 
 
 def test_a_no_slip_bed_slows_the_power_laws_bed_row(power_law_no_slip: Path) -> None:
