@@ -4,6 +4,7 @@ and the engine, classified and checked (docs/stability.md).
 For every point: stable / failed / refused (gencase said no) / hang (killed at the time limit) /
 error; the first failure as the engine reports it (fault, time, step, particle id, x, z), the message,
 how many snapshots were kept, whether every written snapshot is finite (no NaN/Inf in any field), the
+fastest fluid particle over them (a run without a fault can still be noise), the
 mass balance through the open boundaries (drift of the fluid volume and of the mean water level,
 from out/log.csv), wall time and steps.
 
@@ -76,6 +77,12 @@ class Outcome:
     message: str = ""
     snapshots: int = 0
     snapshots_finite: bool | None = None
+    # the fastest fluid particle over all snapshots: a run can end without a fault and still have gone
+    # unstable (free-surface noise at CFL >= 0.85 saturates below the density bounds, docs/stability.md)
+    v_max: float | None = None  # [m/s]
+    v_max_t: float | None = None
+    v_max_x: float | None = None
+    v_max_z: float | None = None
     t_reached: float | None = None
     steps: int | None = None
     wall_s: float | None = None
@@ -105,18 +112,26 @@ def parse_instability(text: str) -> dict | None:
             "t": float(d["t"]), "step": int(d["step"]), "dt": float(d["dt"])}
 
 
-def snapshots_finite(case_dir: Path) -> tuple[int, bool, str]:
-    """(number of snapshots, every field of every one finite, first offending file/field or '')."""
+def snapshot_checks(case_dir: Path) -> tuple[int, bool, str, tuple[float, float, float, float] | None]:
+    """(number of snapshots, every field of every one finite, first offending file/field or '',
+    the fastest fluid particle over all snapshots as (speed, t, x, z), None without fluid)."""
     import numpy as np
     from postproc.snapshot import list_snapshots, read_snapshot
 
     snaps = list_snapshots(case_dir)
+    fastest: tuple[float, float, float, float] | None = None
     for p in snaps:
         s = read_snapshot(p)
         for name, arr in s.fields.items():
             if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
-                return len(snaps), False, f"{p.name}:{name}"
-    return len(snaps), True, ""
+                return len(snaps), False, f"{p.name}:{name}", fastest
+        fl = s["type"] == 0
+        if fl.any():
+            sp = np.hypot(s["vx"][fl], s["vz"][fl])
+            i = int(np.argmax(sp))
+            if fastest is None or sp[i] > fastest[0]:
+                fastest = (float(sp[i]), float(s.time), float(s["x"][fl][i]), float(s["z"][fl][i]))
+    return len(snaps), True, "", fastest
 
 
 def mass_balance(case_dir: Path) -> dict:
@@ -202,7 +217,9 @@ def run_point(pt: LadderPoint, work: Path, engine: Path, threads: int | None = N
     else:
         o.status = "error"
     try:
-        o.snapshots, o.snapshots_finite, bad = snapshots_finite(case_dir)
+        o.snapshots, o.snapshots_finite, bad, fastest = snapshot_checks(case_dir)
+        if fastest is not None:
+            o.v_max, o.v_max_t, o.v_max_x, o.v_max_z = fastest
         if bad:
             o.message += f" [NON-FINITE in {bad}]"
     except Exception as e:  # unreadable snapshot: a finding too
@@ -260,7 +277,10 @@ def ladders(scale: str = "device") -> dict[str, list[LadderPoint]]:
     # large time steps: CFL up to the engine's limit of 1 (the dam break with the paper's alpha 0.01, and
     # the focused wave)
     lad["cfl"] = [LadderPoint("cfl", f"focused CFL={c:g}", T3, (*flume, f"physics.cfl={c:g}", *short), to)
-                  for c in (0.2, 0.3, 0.5, 0.7, 1.0)]
+                  for c in (0.2, 0.3, 0.5, 0.7, 0.85, 1.0)]
+    # the still tank isolates the free surface (no inlet, no wave): noise grows there from CFL 0.85
+    lad["cfl"] += [LadderPoint("cfl", f"still tank CFL={c:g}", TANK, (f"physics.cfl={c:g}", "run.t_end=4",
+                                                                       "run.dt_out=0.1"), to) for c in (0.7, 0.85, 1.0)]
     lad["cfl"] += [LadderPoint("cfl", f"dam break alpha 0.01 CFL={c:g}", DAMBREAK,
                                ("particles.dp=0.02", "physics.visc_alpha=0.01", f"physics.cfl={c:g}",
                                 "run.t_end=1.0", "run.dt_out=0.05"), to) for c in (0.2, 0.5, 0.8, 1.0)]
@@ -312,14 +332,17 @@ def write_results(out: Path, rows: Sequence[Outcome]) -> None:
         for r in rows:
             w.writerow(asdict(r))
     md = ["| axis | point | status | first failure | snapshots (finite) | t reached [s] | steps | wall [s] | "
-          "volume drift | level drift [m] | message |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+          "volume drift | level drift [m] | fastest fluid [m/s] (t, x, z) | message |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         first = (f"{r.fault} at t = {r.t_fail:.4g} s (step {r.step_fail}), particle {r.particle} at "
                  f"x = {r.x:.3g}, z = {r.z:.3g} m" if r.status == "failed" else "")
         fmt = lambda v, f: "" if v is None else format(v, f)  # noqa: E731
+        fastest = ("" if r.v_max is None else
+                   f"{r.v_max:.3g} ({r.v_max_t:.3g} s, {r.v_max_x:.3g}, {r.v_max_z:.3g} m)")
         md.append(f"| {r.axis} | {r.label} | {r.status} | {first} | {r.snapshots} ({r.snapshots_finite}) | "
                   f"{fmt(r.t_reached, '.4g')} | {fmt(r.steps, 'd')} | {fmt(r.wall_s, '.1f')} | "
-                  f"{fmt(r.volume_drift, '.2e')} | {fmt(r.level_drift_m, '.2e')} | {r.message[:160].replace('|', '/')} |")
+                  f"{fmt(r.volume_drift, '.2e')} | {fmt(r.level_drift_m, '.2e')} | {fastest} | {r.message[:160].replace('|', '/')} |")
     (out / "stability.md").write_text("\n".join(md) + "\n", encoding="utf-8")
 
 

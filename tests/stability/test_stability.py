@@ -53,6 +53,7 @@ def test_low_c0_still_water_stays_hydrostatic(stab, engine, tmp_path):
     rho_h = 1000.0 * (1.0 + g * (d - s["z"][fl]) / c0**2)
     assert np.abs(s["rho"][fl] - rho_h).max() < 5.0  # kg/m^3 (0.5 % of rho0; the variation is 43 kg/m^3)
     assert np.hypot(s["vx"][fl], s["vz"][fl]).max() < 0.05 * math.sqrt(g * d)
+    assert o.v_max is not None and o.v_max < 0.05 * math.sqrt(g * d), o  # over every snapshot, not the last
 
 
 def test_coarse_current_flume_is_stable_with_mass_balance(stab, engine, tmp_path):
@@ -152,3 +153,28 @@ def test_timeout_option_sets_every_points_limit_and_refuses_nonsense(stab, tmp_p
     assert len(seen) == 4 and all(p.timeout_s == 590.0 for p in seen)
     seen.clear()
     assert stab.main([*base, "--timeout", "0"]) == 2 and not seen
+
+
+def test_snapshot_checks_find_the_fastest_fluid_particle_and_the_first_non_finite_field(stab, tmp_path):
+    # three snapshots: the fastest fluid particle (|v| = 5 m/s, a 3-4-5 triangle) is in the second, a
+    # faster boundary particle (type 1) in the third must not count; then a NaN in vz is named
+    from postproc.snapshot import write_snapshot
+
+    out = tmp_path / "case" / "out"
+    out.mkdir(parents=True)
+
+    def snap(k, vx, vz, types):
+        n = len(vx)
+        write_snapshot(out / f"snap_{k:05d}.bin", {"id": np.arange(n, dtype=np.uint32), "type": np.asarray(types, np.uint8),
+                       "x": np.arange(n, dtype=float), "z": 0.5 + np.arange(n, dtype=float), "vx": np.asarray(vx, float),
+                       "vz": np.asarray(vz, float), "rho": np.full(n, 1000.0), "p": np.zeros(n)}, time=0.1 * k, step=k)
+
+    snap(0, [0.0, 1.0, 0.0], [0.0, 0.0, 2.0], [0, 0, 0])
+    snap(1, [0.0, 3.0, 0.0], [0.0, 4.0, 1.0], [0, 0, 0])
+    snap(2, [9.0, 0.0, 0.0], [9.0, 1.0, 0.0], [1, 0, 0])
+    n, finite, bad, fastest = stab.snapshot_checks(tmp_path / "case")
+    assert (n, finite, bad) == (3, True, "")
+    assert fastest == pytest.approx((5.0, 0.1, 1.0, 1.5))
+    snap(3, [0.0, 0.0, 0.0], [0.0, float("nan"), 0.0], [0, 0, 0])
+    n, finite, bad, _ = stab.snapshot_checks(tmp_path / "case")
+    assert (n, finite, bad) == (4, False, "snap_00003.bin:vz")
