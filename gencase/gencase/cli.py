@@ -86,8 +86,12 @@ def load(path: str, overrides: Sequence[str]):  # -> tuple[ParsedCase, Resolved]
 def cmd_generate(args: argparse.Namespace) -> int:
     from gencase.casedir import write_case_dir
 
+    from gencase.resolve import numerical_warnings
+
     case, res = load(args.case, args.overrides)
     out = write_case_dir(case, res, args.outdir, force=args.force)
+    for w in numerical_warnings(case):
+        print(f"gencase: warning: {w}", file=sys.stderr)
     print(f"gencase: wrote {out} ({res.config.name})")
     return 0
 
@@ -110,6 +114,9 @@ def cmd_inspect(args: argparse.Namespace) -> int:
     except ValueError as e:  # theory errors: blocking, critical layer, bad spectrum
         key = "waves" if cfg.waves.kind != "none" else "current"
         raise CaseError(f"waves/current: {e}", case.origin(key)) from None
+    from gencase.resolve import numerical_warnings
+
+    info["warnings"] = numerical_warnings(case) + info["warnings"]
     info["case"] = {
         "name": cfg.name, "geometry": cfg.geometry.kind, "length_m": cfg.geometry.length,
         "c0_mps": res.c0, "h_m": res.h, "boundary_layers": res.n_layers,

@@ -127,6 +127,23 @@ def _check_constants_physics(case: ParsedCase) -> None:
              "wall_guard must be between 0 (off) and 10")
 
 
+#: CFL above which gencase warns: the free surface goes unstable from about 0.85 (the still tank and
+#: the focused wave at dp 0.1 and 0.05, docs/stability.md "The free surface sets the CFL limit")
+CFL_WARN = 0.7
+
+
+def numerical_warnings(case: ParsedCase) -> list[str]:
+    """Settings that gencase accepts but that are known to spoil a run, each prefixed by where it was
+    given (printed by `gencase` on stderr and listed by `gencase inspect`)."""
+    out: list[str] = []
+    cfl = case.config.physics.cfl
+    if cfl > CFL_WARN:
+        out.append(f"{case.origin('physics.cfl').prefix()}: cfl = {cfl:g} > {CFL_WARN:g}: the free surface "
+                   "grows noise from about 0.85 (a still tank moves at 0.3 m/s, the run may end on a density "
+                   "fault or finish as noise; docs/stability.md); the default 0.3 has the margin")
+    return out
+
+
 def _dp_text(case: ParsedCase) -> str:
     """``dp = 0.02``, naming the --set option when dp came from the command line."""
     dp = case.config.particles.dp

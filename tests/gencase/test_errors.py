@@ -227,3 +227,14 @@ def test_inspect_json(write_case, run_cli):
 def test_inspect_bad_case_fails(tmp_path, write_case, run_cli):
     rc, _, err = run_cli("inspect", str(write_case(MINIMAL)), "--set", "particles.dp=-1")
     assert rc != 0 and "--set particles.dp=-1: dp must be > 0" in err
+
+
+def test_cfl_past_the_free_surface_limit_is_written_with_a_warning_naming_the_element(tmp_path, write_case, run_cli):
+    # cfl 0.9 is accepted (the engine's limit is 1) but the free surface grows noise from ~0.85
+    # (docs/stability.md): the case is written and stderr says where the value was given and why
+    case = write_case(MINIMAL.replace("<run ", '<physics cfl="0.9"/><run ', 1))
+    rc, out, err = run_cli(str(case), str(tmp_path / "out"))
+    assert rc == 0 and (tmp_path / "out" / "run.conf").is_file(), err
+    assert f'gencase: warning: {case}:6: <physics cfl="0.9">: cfl = 0.9 > 0.7' in err and "free surface" in err
+    rc, _, err = run_cli(str(case), str(tmp_path / "out2"), "--set", "physics.cfl=0.7")
+    assert rc == 0 and "warning" not in err, err
