@@ -83,6 +83,9 @@ class Outcome:
     v_max_t: float | None = None
     v_max_x: float | None = None
     v_max_z: float | None = None
+    # the largest over snapshots of the 99.9th percentile of fluid speed: widespread noise raises it, one
+    # fast particle (a breaking crest's tip, one at the inlet's interface) does not
+    v_p999: float | None = None  # [m/s]
     t_reached: float | None = None
     steps: int | None = None
     wall_s: float | None = None
@@ -112,26 +115,30 @@ def parse_instability(text: str) -> dict | None:
             "t": float(d["t"]), "step": int(d["step"]), "dt": float(d["dt"])}
 
 
-def snapshot_checks(case_dir: Path) -> tuple[int, bool, str, tuple[float, float, float, float] | None]:
+def snapshot_checks(case_dir: Path) -> tuple[int, bool, str, tuple[float, float, float, float] | None, float | None]:
     """(number of snapshots, every field of every one finite, first offending file/field or '',
-    the fastest fluid particle over all snapshots as (speed, t, x, z), None without fluid)."""
+    the fastest fluid particle over all snapshots as (speed, t, x, z), the largest 99.9th percentile of
+    fluid speed in any snapshot; both None without fluid)."""
     import numpy as np
     from postproc.snapshot import list_snapshots, read_snapshot
 
     snaps = list_snapshots(case_dir)
     fastest: tuple[float, float, float, float] | None = None
+    p999: float | None = None
     for p in snaps:
         s = read_snapshot(p)
         for name, arr in s.fields.items():
             if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
-                return len(snaps), False, f"{p.name}:{name}", fastest
+                return len(snaps), False, f"{p.name}:{name}", fastest, p999
         fl = s["type"] == 0
         if fl.any():
             sp = np.hypot(s["vx"][fl], s["vz"][fl])
             i = int(np.argmax(sp))
             if fastest is None or sp[i] > fastest[0]:
                 fastest = (float(sp[i]), float(s.time), float(s["x"][fl][i]), float(s["z"][fl][i]))
-    return len(snaps), True, "", fastest
+            q = float(np.percentile(sp, 99.9))
+            p999 = q if p999 is None else max(p999, q)
+    return len(snaps), True, "", fastest, p999
 
 
 def mass_balance(case_dir: Path) -> dict:
@@ -217,7 +224,7 @@ def run_point(pt: LadderPoint, work: Path, engine: Path, threads: int | None = N
     else:
         o.status = "error"
     try:
-        o.snapshots, o.snapshots_finite, bad, fastest = snapshot_checks(case_dir)
+        o.snapshots, o.snapshots_finite, bad, fastest, o.v_p999 = snapshot_checks(case_dir)
         if fastest is not None:
             o.v_max, o.v_max_t, o.v_max_x, o.v_max_z = fastest
         if bad:
@@ -332,8 +339,8 @@ def write_results(out: Path, rows: Sequence[Outcome]) -> None:
         for r in rows:
             w.writerow(asdict(r))
     md = ["| axis | point | status | first failure | snapshots (finite) | t reached [s] | steps | wall [s] | "
-          "volume drift | level drift [m] | fastest fluid [m/s] (t, x, z) | message |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "volume drift | level drift [m] | fastest fluid [m/s] (t, x, z) | 99.9th pct speed [m/s] | message |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         first = (f"{r.fault} at t = {r.t_fail:.4g} s (step {r.step_fail}), particle {r.particle} at "
                  f"x = {r.x:.3g}, z = {r.z:.3g} m" if r.status == "failed" else "")
@@ -342,7 +349,7 @@ def write_results(out: Path, rows: Sequence[Outcome]) -> None:
                    f"{r.v_max:.3g} ({r.v_max_t:.3g} s, {r.v_max_x:.3g}, {r.v_max_z:.3g} m)")
         md.append(f"| {r.axis} | {r.label} | {r.status} | {first} | {r.snapshots} ({r.snapshots_finite}) | "
                   f"{fmt(r.t_reached, '.4g')} | {fmt(r.steps, 'd')} | {fmt(r.wall_s, '.1f')} | "
-                  f"{fmt(r.volume_drift, '.2e')} | {fmt(r.level_drift_m, '.2e')} | {fastest} | {r.message[:160].replace('|', '/')} |")
+                  f"{fmt(r.volume_drift, '.2e')} | {fmt(r.level_drift_m, '.2e')} | {fastest} | {fmt(r.v_p999, '.3g')} | {r.message[:160].replace('|', '/')} |")
     (out / "stability.md").write_text("\n".join(md) + "\n", encoding="utf-8")
 
 

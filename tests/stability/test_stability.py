@@ -172,9 +172,29 @@ def test_snapshot_checks_find_the_fastest_fluid_particle_and_the_first_non_finit
     snap(0, [0.0, 1.0, 0.0], [0.0, 0.0, 2.0], [0, 0, 0])
     snap(1, [0.0, 3.0, 0.0], [0.0, 4.0, 1.0], [0, 0, 0])
     snap(2, [9.0, 0.0, 0.0], [9.0, 1.0, 0.0], [1, 0, 0])
-    n, finite, bad, fastest = stab.snapshot_checks(tmp_path / "case")
+    n, finite, bad, fastest, p999 = stab.snapshot_checks(tmp_path / "case")
     assert (n, finite, bad) == (3, True, "")
     assert fastest == pytest.approx((5.0, 0.1, 1.0, 1.5))
+    assert p999 is not None and 1.0 < p999 < 5.0  # of three particles, the top 0.1 % interpolates 1 .. 5
     snap(3, [0.0, 0.0, 0.0], [0.0, float("nan"), 0.0], [0, 0, 0])
-    n, finite, bad, _ = stab.snapshot_checks(tmp_path / "case")
+    n, finite, bad, _, _ = stab.snapshot_checks(tmp_path / "case")
     assert (n, finite, bad) == (4, False, "snap_00003.bin:vz")
+
+
+def test_one_fast_particle_sets_the_fastest_but_not_the_999th_percentile(stab, tmp_path):
+    # 2,001 fluid particles at 0.1 m/s and one at 5 m/s (a crest's tip, an inlet particle): v_max 5 m/s,
+    # the 99.9th percentile 0.1 m/s; noise over 1 % of the fluid at 2 m/s raises the percentile to 2 m/s
+    from postproc.snapshot import write_snapshot
+
+    out = tmp_path / "case" / "out"
+    out.mkdir(parents=True)
+    n = 2002
+    for k, (n_fast, v_fast) in enumerate([(1, 5.0), (25, 2.0)]):
+        vx = np.full(n, 0.1)
+        vx[:n_fast] = v_fast
+        write_snapshot(out / f"snap_{k:05d}.bin", {"id": np.arange(n, dtype=np.uint32), "type": np.zeros(n, np.uint8),
+                       "x": np.linspace(0, 1, n), "z": np.full(n, 0.5), "vx": vx, "vz": np.zeros(n),
+                       "rho": np.full(n, 1000.0), "p": np.zeros(n)}, time=0.1 * k, step=k)
+        _, _, _, fastest, p999 = stab.snapshot_checks(tmp_path / "case")
+        assert fastest[0] == pytest.approx(5.0)
+        assert p999 == pytest.approx(0.1 if k == 0 else 2.0)
