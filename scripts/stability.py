@@ -4,9 +4,9 @@ and the engine, classified and checked (docs/stability.md).
 For every point: stable / failed / refused (gencase said no) / hang (killed at the time limit) /
 error; the first failure as the engine reports it (fault, time, step, particle id, x, z), the message,
 how many snapshots were kept, whether every written snapshot is finite (no NaN/Inf in any field), the
-fastest fluid particle over them (a run without a fault can still be noise), the
-mass balance through the open boundaries (drift of the fluid volume and of the mean water level,
-from out/log.csv), wall time and steps.
+fastest fluid particle over them and the largest 99.9th percentile of fluid speed (a run without a
+fault can still be noise), the mass balance through the open boundaries (drift of the fluid volume
+and of the mean water level, from out/log.csv), wall time and steps.
 
   scripts/stability list [--scale S] [--axes A,B]       the ladders
   scripts/stability run  [--scale S] [--axes A,B] ...   run them, write OUT/stability.csv and .md

@@ -85,7 +85,6 @@ def load(path: str, overrides: Sequence[str]):  # -> tuple[ParsedCase, Resolved]
 
 def cmd_generate(args: argparse.Namespace) -> int:
     from gencase.casedir import write_case_dir
-
     from gencase.resolve import numerical_warnings
 
     case, res = load(args.case, args.overrides)

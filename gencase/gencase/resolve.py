@@ -128,7 +128,7 @@ def _check_constants_physics(case: ParsedCase) -> None:
 
 
 #: CFL above which gencase warns: the free surface goes unstable from about 0.85 (the still tank and
-#: the focused wave at dp 0.1 and 0.05, docs/stability.md "The free surface sets the CFL limit")
+#: the focused wave at dp 0.1, 0.05 and 0.02, docs/stability.md "The free surface sets the CFL limit")
 CFL_WARN = 0.7
 
 
