@@ -160,11 +160,11 @@ def test_linear_shear_profile_within_5_percent(sheared: Path) -> None:
 
 
 def test_power_law_profile_within_3_percent_with_the_partial_slip_bed(power_law: Path) -> None:
-    physics = json.loads((power_law / "case.json").read_text())["config"]["physics"]
-    assert physics["visc_boundary_factor"] == 0.1
+    doc = json.loads((power_law / "case.json").read_text())
+    assert doc["config"]["physics"]["visc_boundary_factor"] == 0.1
     params = KernelParams.from_conf(read_run_conf(power_law / "run.conf"))
     ref = load_reference(power_law)
-    us = json.loads((power_law / "case.json").read_text())["current"]["surface_velocity"]
+    us = doc["current"]["surface_velocity"]
     for x in (3.0, X_MID, 8.0):
         prof = mean_current_profile(power_law, ref, x, *WINDOW, params)
         err = current_error(prof, us)
