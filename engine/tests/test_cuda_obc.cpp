@@ -282,6 +282,52 @@ TEST(CudaObc, StripTargetsAndAnOutletStripAheadMatchCpu) {
   EXPECT_LT(dd.vel, 2e-3);
 }
 
+// open_boundary.inlet_vertical_velocity = continuity: the inlet series rebuilt with two
+// sections (the wave's phase k x at each) so the buffer's w = -int du/dx dz is not 0; both
+// backends impose it through the same physics/open_boundary.h function and agree as above.
+TEST(CudaObc, InletVerticalVelocityFromContinuityMatchesCpu) {
+  SKIP_WITHOUT_DEVICE();
+  Flume f = make_wave_current_flume();
+  f.cfg.inlet_w_continuity = true;
+  const double d = f.cfg.still_water_level, dp = f.cfg.dp, U = 0.1, a = 0.01, T = 1.0;
+  const double om = 2.0 * M_PI / T;
+  double k = om * om / f.cfg.gravity;
+  for (int it = 0; it < 50; ++it) k = om * om / (f.cfg.gravity * std::tanh(k * d));
+  InletSeries& s = f.obc.inlet;
+  s.n_sections = 2;
+  s.x_sections = {-6.0 * dp, -2.0 * dp};
+  s.zs.clear();
+  s.u.clear();
+  for (int r = 0; r < s.n_rows; ++r) {
+    const double t = s.t[r], ramp = std::min(1.0, t / T);
+    for (double xs : s.x_sections) {
+      const double ph = std::sin(om * t - k * xs);
+      s.zs.push_back(float(d + ramp * a * ph));
+      for (double zh : s.heights)
+        s.u.push_back(float(U + ramp * a * om * std::cosh(k * zh) / std::sinh(k * d) * ph));
+    }
+  }
+  auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
+  auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
+  for (int i = 0; i < 300; ++i) {
+    const StepReport rc = cpu->step(1.0);
+    const StepReport rg = gpu->step(1.0);
+    ASSERT_FALSE(rc.failed) << rc.instability.describe();
+    ASSERT_FALSE(rg.failed) << rg.instability.describe();
+  }
+  const ParticleSet& pc = cpu->particles();
+  float wmax = 0.f;
+  for (std::size_t i = 0; i < pc.size(); ++i)
+    if (pc.type[i] == kInlet) wmax = std::max(wmax, std::fabs(pc.vz[i]));
+  EXPECT_GT(wmax, 1e-3f);  // the inlet buffer moves vertically
+  const Diff dd = compare(pc, gpu->particles());
+  std::printf("[cuda obc, inlet w] max |w| in the inlet buffer %.4g m/s; max |cpu-gpu|: pos %.3g m, "
+              "vel %.3g m/s, rho %.3g kg/m^3\n", wmax, dd.pos, dd.vel, dd.rho);
+  EXPECT_LT(dd.pos, 2e-5);
+  EXPECT_LT(dd.vel, 2e-3);
+  EXPECT_LT(dd.rho, 5e-4);
+}
+
 // Look-ahead batches (the driver's mode) against one step per call: the same states, counters
 // and corrections bit for bit (every device reduction is deterministic).
 TEST(CudaObc, LookaheadEqualsOneStepMode) {

@@ -58,6 +58,69 @@ TEST(InletProfile, NearestSectionAndSurfaceClamp) {
   EXPECT_NEAR(inlet_velocity(f, 1, 0.5f), 0.2, 1e-7);
 }
 
+// open_boundary.inlet_vertical_velocity = continuity: w(z) = -int_0^z du/dx dz' from the two
+// innermost sections. A field u = (a + b x) q(z), q quadratic, held by 3 heights: exact,
+// w = -b int_0^z q.
+TEST(InletProfile, VerticalVelocityFromContinuityIsExactForQuadraticProfiles) {
+  InletFrame f;
+  f.n_sections = 3;
+  f.n_heights = 3;
+  const float xs[3] = {-1.f / 3.f, -0.2f, -1.f / 15.f}, h[3] = {0.045f, 0.93f, 1.44f};
+  const double a = 0.03, b = -0.4, q0 = 0.2, q1 = -0.3, q2 = 0.5;
+  auto q = [&](double z) { return q0 + q1 * z + q2 * z * z; };
+  for (int j = 0; j < 3; ++j) f.heights[j] = h[j];
+  for (int s = 0; s < 3; ++s) {
+    f.x_sections[s] = xs[s];
+    f.zs[s] = 1.5f;
+    for (int j = 0; j < 3; ++j) f.u[s * 3 + j] = float((a + b * xs[s]) * q(h[j]));
+  }
+  for (double z : {0.05, 0.4, 0.93, 1.2, 1.49}) {
+    const double exact = -b * (q0 * z + q1 * z * z / 2 + q2 * z * z * z / 3);
+    EXPECT_NEAR(inlet_w_continuity(f, float(z)), exact, 2e-6) << "z = " << z;
+  }
+  EXPECT_EQ(inlet_w_continuity(f, 0.f), 0.f);    // the bed
+  EXPECT_EQ(inlet_w_continuity(f, -0.1f), 0.f);  // below it
+  // what a buffer particle gets: the inlet's rule where the run asks for it, else 0
+  ObcState st;
+  st.inlet = f;
+  EXPECT_EQ(zone_vertical_velocity(st, 0, 1.0), 0.f);  // "zero", the paper's
+  st.inlet_w_continuity = 1;
+  EXPECT_EQ(zone_vertical_velocity(st, 0, 1.0), inlet_w_continuity(f, 1.f));
+  EXPECT_NE(zone_vertical_velocity(st, 0, 1.0), 0.f);
+  EXPECT_EQ(zone_vertical_velocity(st, 1, 1.0), 0.f);  // the outlet: always 0
+  f.n_sections = 1;                               // no x derivative
+  EXPECT_EQ(inlet_w_continuity(f, 1.f), 0.f);
+}
+
+// Against linear wave theory (d = 1.5 m, T = 2 s; z from the bed): u = a w cosh(kz)/sinh(kd)
+// cos(kx - wt), w = a w sinh(kz)/sinh(kd) sin(kx - wt). Sampled as gencase does (3 sections of
+// a dp = 0.05 buffer, the parabola through 3 heights), the continuity w at the sections'
+// midpoint is within 1 % of the amplitude at every depth and phase.
+TEST(InletProfile, VerticalVelocityFromContinuityMatchesLinearWaveTheory) {
+  const double g = 9.81, d = 1.5, om = 2 * M_PI / 2.0, amp = 0.05;
+  double k = om * om / g;
+  for (int it = 0; it < 100; ++it) k = om * om / (g * std::tanh(k * d));
+  InletFrame f;
+  f.n_sections = 3;
+  f.n_heights = 3;
+  const float xs[3] = {-1.f / 3.f, -0.2f, -1.f / 15.f}, h[3] = {0.045f, 0.93f, 1.44f};
+  for (int j = 0; j < 3; ++j) f.heights[j] = h[j];
+  const double wmax = amp * om;  // |w| at the surface
+  for (double t : {0.0, 0.3, 0.7, 1.1, 1.6}) {
+    for (int s = 0; s < 3; ++s) {
+      f.x_sections[s] = xs[s];
+      f.zs[s] = 1.5f;
+      for (int j = 0; j < 3; ++j)
+        f.u[s * 3 + j] = float(amp * om * std::cosh(k * h[j]) / std::sinh(k * d) * std::cos(k * xs[s] - om * t));
+    }
+    const double xm = 0.5 * (xs[1] + xs[2]);
+    for (double z : {0.2, 0.6, 1.0, 1.4}) {
+      const double w = amp * om * std::sinh(k * z) / std::sinh(k * d) * std::sin(k * xm - om * t);
+      EXPECT_NEAR(inlet_w_continuity(f, float(z)), w, 0.01 * wmax) << "t = " << t << ", z = " << z;
+    }
+  }
+}
+
 namespace {
 
 // A linear density field as rho - rho0 (the engine's density variable, eos.h).

@@ -1,7 +1,7 @@
 // A short uniform-current flume run on the CPU backend (open inlet and outlet buffers):
 // buffer refilling keeps each buffer's count within one layer, the fluid count is steady,
 // the inflow equals rho U d t, the bookkeeping closes, and nothing goes NaN; and the outlet's
-// level strip is where run.conf puts it.
+// level strip is where run.conf puts it; the inlet buffer's vz follows its run.conf rule.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -193,6 +193,46 @@ TEST(OpenBoundaryRun, StripLevelIsReferredToTheStillLevelNotTheTheoryAtTimeZero)
 }
 
 // 0.25 m/s over 0.4 s: 4 layers cross each interface.
+// inlet_vertical_velocity: a steady inlet series of two sections whose u falls with x,
+// u = U + b x, so du/dx = b and continuity gives w = -b z in the inlet buffer. With
+// "continuity" every active inlet buffer particle carries that w after each step (its z then
+// moves with it); with "zero" (the paper's) exactly 0.
+TEST(OpenBoundaryRun, InletBufferVerticalVelocityFollowsItsRule) {
+  const double U = 0.1, b = -0.05;
+  for (bool continuity : {false, true}) {
+    Flume f = make_flume(U, false);
+    f.cfg.inlet_w_continuity = continuity;
+    InletSeries& s = f.obc.inlet;
+    s.n_sections = 2;
+    s.x_sections = {-0.15, -0.05};
+    s.zs = {s.zs[0], s.zs[0], s.zs[1], s.zs[1]};
+    s.u = {float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1]),
+           float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1])};
+    auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
+    double max_err = 0, max_w = 0;
+    std::size_t seen = 0;
+    for (int i = 0; i < 40; ++i) {
+      const StepReport r = solver->step(1.0);
+      ASSERT_FALSE(r.failed) << r.instability.describe();
+      const ParticleSet& ps = solver->particles();
+      for (std::size_t a = 0; a < ps.size(); ++a) {
+        if (ps.type[a] != kInlet) continue;
+        const double expect = continuity ? -b * ps.z[a] : 0.0;
+        max_err = std::max(max_err, std::fabs(ps.vz[a] - expect));
+        max_w = std::max(max_w, std::fabs(double(ps.vz[a])));
+        ++seen;
+      }
+    }
+    EXPECT_GT(seen, 40u * 8u * 10u);
+    if (continuity) {
+      EXPECT_GT(max_w, 0.5 * -b * f.cfg.still_water_level);  // up to -b d near the surface
+      EXPECT_LT(max_err, 1e-5) << "w = -b z";
+    } else {
+      EXPECT_EQ(max_w, 0.0);
+    }
+  }
+}
+
 TEST(OpenBoundaryRun, FollowingCurrentKeepsCountsSteady) { run_and_check(0.25, true, 0.4); }
 
 // Opposing current: the fluid flows out through the inlet and in through the outlet; the

@@ -48,6 +48,7 @@ inlet_file = none
 current_file = none
 outlet_level = 0.5
 obc_det_min = 0.001
+inlet_vertical_velocity = zero
 damping = off
 damping_x0 = 0
 damping_x1 = 0
@@ -108,14 +109,14 @@ TEST(RunConfig, PressureReferenceKeys) {
   EXPECT_DOUBLE_EQ(c.pressure_reference_top, 1.288);
   EXPECT_DOUBLE_EQ(c.pressure_reference_blend, 0.212);
   const std::string zero = replace_line(t, "pressure_reference_blend", "pressure_reference_blend = 0");
-  EXPECT_NE(error_of(zero).find("case/run.conf:56: key 'pressure_reference_blend'"), std::string::npos)
+  EXPECT_NE(error_of(zero).find("case/run.conf:57: key 'pressure_reference_blend'"), std::string::npos)
       << error_of(zero);
   const std::string half = replace_line(kValid, "pressure_reference_blend", "pressure_reference_blend = 0.2");
   const std::string e = error_of(half);
   EXPECT_NE(e.find("key 'pressure_reference_blend'"), std::string::npos) << e;
   EXPECT_NE(e.find("'none' when pressure_reference_top is 'none'"), std::string::npos) << e;
   const std::string word = replace_line(kValid, "pressure_reference_top", "pressure_reference_top = auto");
-  EXPECT_NE(error_of(word).find("case/run.conf:55: key 'pressure_reference_top'"), std::string::npos)
+  EXPECT_NE(error_of(word).find("case/run.conf:56: key 'pressure_reference_top'"), std::string::npos)
       << error_of(word);
 }
 
@@ -128,13 +129,13 @@ TEST(RunConfig, RejectsMissingKey) {
 
 TEST(RunConfig, RejectsUnknownKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "viscosity = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:57:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:58:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'viscosity'"), std::string::npos) << e;
 }
 
 TEST(RunConfig, RejectsDuplicateKeyWithLine) {
   const std::string e = error_of(std::string(kValid) + "cfl = 0.1\n");
-  EXPECT_NE(e.find("case/run.conf:57:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:58:"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate key 'cfl'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 19"), std::string::npos) << e;
 }
@@ -152,14 +153,15 @@ TEST(RunConfig, RejectsUnparsableValuesWithLine) {
       {"format", "format = wcf-run 2", "case/run.conf:2: key 'format'"},
       {"rho_max", "rho_max = 990", "case/run.conf:26: key 'rho_max'"},
       {"dt_out", "dt_out = nan", "case/run.conf:28: key 'dt_out'"},
-      {"mdbc_corrector", "mdbc_corrector = yes", "case/run.conf:54: key 'mdbc_corrector'"},
+      {"mdbc_corrector", "mdbc_corrector = yes", "case/run.conf:55: key 'mdbc_corrector'"},
+      {"inlet_vertical_velocity", "inlet_vertical_velocity = theory", "case/run.conf:39: key 'inlet_vertical_velocity'"},
   };
   for (const auto& c : cases) {
     const std::string e = error_of(replace_line(kValid, c.key, c.line));
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.key << ": " << e;
   }
   const std::string e = error_of(std::string(kValid) + "just text\n");
-  EXPECT_NE(e.find("case/run.conf:57:"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:58:"), std::string::npos) << e;
 }
 
 TEST(RunConfig, MissingFileIsInputError) {
@@ -176,10 +178,10 @@ TEST(RunConfig, ParsesAbsorptionKeys) {
   EXPECT_DOUBLE_EQ(c.absorption_strip, 0.4);
   EXPECT_DOUBLE_EQ(c.absorption_tau, 0.3);
   const std::string e = error_of(replace_line(kValid, "inlet_absorption", "inlet_absorption = sommerfeld"));
-  EXPECT_NE(e.find("case/run.conf:46: key 'inlet_absorption'"), std::string::npos) << e;
+  EXPECT_NE(e.find("case/run.conf:47: key 'inlet_absorption'"), std::string::npos) << e;
   EXPECT_NE(e.find("'flather' or 'none'"), std::string::npos) << e;
   const std::string e2 = error_of(replace_line(kValid, "absorption_tau", "absorption_tau = -1"));
-  EXPECT_NE(e2.find("case/run.conf:48: key 'absorption_tau'"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("case/run.conf:49: key 'absorption_tau'"), std::string::npos) << e2;
 }
 
 TEST(RunConfig, RejectsAbsorptionStripOutsideItsBounds) {
@@ -191,7 +193,7 @@ TEST(RunConfig, RejectsAbsorptionStripOutsideItsBounds) {
   t = replace_line(t, "outlet_strip_end", "outlet_strip_end = 1");
   // dp = 0.02: the strip must be >= 2 dp = 0.04 and <= (outlet_strip_end - inlet_x) / 2 = 0.5
   const std::string narrow = error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.03"));
-  EXPECT_NE(narrow.find("case/run.conf:47: key 'absorption_strip'"), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("case/run.conf:48: key 'absorption_strip'"), std::string::npos) << narrow;
   EXPECT_NE(narrow.find(">= 2 dp"), std::string::npos) << narrow;
   const std::string wide = error_of(replace_line(t, "absorption_strip", "absorption_strip = 0.6"));
   EXPECT_NE(wide.find("not to overlap"), std::string::npos) << wide;
@@ -231,6 +233,7 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   c.pressure_reference = true;
   c.pressure_reference_top = 1.25;
   c.pressure_reference_blend = 0.125;
+  c.inlet_w_continuity = true;
   const RunConfig r = parse_run_config(format_run_config(c), "formatted");
   EXPECT_EQ(format_run_config(r), format_run_config(c));
   EXPECT_TRUE(r.open_boundaries && r.damping && r.outlet_absorption && !r.inlet_absorption);
@@ -240,6 +243,8 @@ TEST(RunConfig, FormatRoundTripsEveryKey) {
   EXPECT_DOUBLE_EQ(r.visc_boundary_factor, 0.25);
   EXPECT_DOUBLE_EQ(r.wall_guard, 0.3);
   EXPECT_TRUE(r.mdbc_corrector);
+  EXPECT_TRUE(r.inlet_w_continuity);
+  EXPECT_FALSE(parse_run_config(kValid, "valid").inlet_w_continuity);  // "zero"
   EXPECT_TRUE(r.pressure_reference);
   EXPECT_DOUBLE_EQ(r.pressure_reference_top, 1.25);
   EXPECT_DOUBLE_EQ(r.pressure_reference_blend, 0.125);

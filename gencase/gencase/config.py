@@ -23,6 +23,7 @@ GeometryKind = Literal["tank", "flume", "dambreak"]
 DampingComponents = Literal["xz", "z", "x"]
 Absorption = Literal["auto", "flather", "none"]
 InletModel = Literal["auto", "heights", "exact"]
+InletVerticalVelocity = Literal["zero", "continuity"]
 PressureReferenceMode = Literal["auto", "on", "off", "surface"]
 GaugeKind = Literal["eta", "velocity"]
 StartKind = Literal["lattice", "packed"]
@@ -111,6 +112,11 @@ class OpenBoundaryConfig:
     # (gencase.inlet.resolve_model)
     inlet_model: InletModel = "auto"
     inlet_sections: int = 3  # vertical sections of the inlet buffer (the paper's 3)
+    # vz of the inlet buffer: "zero" (the paper's, after Verbrugge et al. 2019) or "continuity":
+    # w(z) = -int_0^z du/dx dz' from the imposed u of the two innermost sections (engine
+    # physics/inlet_profile.h inlet_w_continuity; docs/stability.md "Velocity noise at the inlet's
+    # interface")
+    inlet_vertical_velocity: InletVerticalVelocity = "zero"
     # Absorbing (Flather) open boundaries, docs/engine.md "Absorbing open boundaries". "auto": outlet
     # flather with waves or a current; inlet flather with a current and no waves; else none.
     outlet_absorption: Absorption = "auto"

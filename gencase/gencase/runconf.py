@@ -15,7 +15,7 @@ KEYS: tuple[str, ...] = (
     "rho_min", "rho_max", "t_end", "dt_out", "output_fields", "threads",
     # section 2.1: open boundaries and damping
     "open_boundaries", "inlet_x", "outlet_x", "buffer_layers", "inlet_file", "current_file",
-    "outlet_level", "obc_det_min", "damping", "damping_x0", "damping_x1", "damping_beta",
+    "outlet_level", "obc_det_min", "inlet_vertical_velocity", "damping", "damping_x0", "damping_x1", "damping_beta",
     "damping_components",
     # absorbing (Flather) open boundaries
     "outlet_absorption", "inlet_absorption", "absorption_strip", "absorption_tau",
@@ -96,6 +96,7 @@ def run_conf_values(res: Resolved, particles_file: str = "particles.bin",
         "current_file": "current.dat" if flume and "current.dat" in sea_files else "none",
         "outlet_level": _f(res.still_water_level),
         "obc_det_min": _f(ph.mdbc_det_min),
+        "inlet_vertical_velocity": cfg.open_boundary.inlet_vertical_velocity,
         "damping": "on" if damped else "off",
         "damping_x0": _f(res.damping_x0 if damped else 0.0),
         "damping_x1": _f(res.damping_x1 if damped else 0.0),

@@ -279,6 +279,24 @@ def test_flume_with_waves_writes_inlet_files(tmp_path, write_case, run_cli):
     assert doc["waves"]["kind"] == "regular" and doc["current"]["surface_velocity"] == 0.1
 
 
+def test_inlet_vertical_velocity_reaches_run_conf(tmp_path, write_case, run_cli):
+    """open_boundary.inlet_vertical_velocity: "zero" unless the case says (the paper's), the
+    case's value in run.conf, anything else refused naming the element, nothing written."""
+    def key(out: Path) -> str:
+        conf = dict(l.split(" = ", 1) for l in (out / "run.conf").read_text().splitlines() if " = " in l)
+        return conf["inlet_vertical_velocity"]
+
+    case = write_case(FLUME_WAVES)
+    assert key(generate(run_cli, case, tmp_path / "a")) == "zero"
+    assert key(generate(run_cli, case, tmp_path / "b", "open_boundary.inlet_vertical_velocity=continuity")) == "continuity"
+    xml = FLUME_WAVES.replace("<run ", '<open_boundary inlet_vertical_velocity="theory"/>\n  <run ')
+    assert xml != FLUME_WAVES
+    bad = write_case(xml)
+    rc, _, err = run_cli(str(bad), str(tmp_path / "bad"))
+    assert rc != 0 and "open_boundary" in err and "inlet_vertical_velocity" in err and "continuity" in err, err
+    assert not (tmp_path / "bad").exists()
+
+
 def test_outlet_strip_defaults_and_ahead_of_the_outlet(tmp_path, write_case, run_cli):
     """The outlet's strip ends at the outlet with the shared low pass unless the case says; ahead of
     the outlet its target, the theory averaged over it, goes into inlet.dat (docs/engine.md)."""

@@ -303,10 +303,11 @@ int run_case(const std::string& case_dir, const RunOptions& opt, std::ostream& e
     if (cfg.open_boundaries) {
       std::snprintf(buf, sizeof buf,
                     "open boundaries: inlet x = %g m, outlet x = %g m, %d layers (W = %g m); inlet "
-                    "%s, current %s, outlet level %g m, obc_det_min %g; %zu inactive buffer "
-                    "particles (above the imposed surface), %llu created at start",
+                    "%s (vz %s), current %s, outlet level %g m, obc_det_min %g; %zu inactive "
+                    "buffer particles (above the imposed surface), %llu created at start",
                     cfg.inlet_x, cfg.outlet_x, cfg.buffer_layers, cfg.buffer_layers * cfg.dp,
                     obc.has_inlet ? cfg.inlet_file.c_str() : "none (still water)",
+                    cfg.inlet_w_continuity ? "from continuity" : "0",
                     obc.has_current ? cfg.current_file.c_str() : "none (zero)", cfg.outlet_level,
                     cfg.obc_det_min,
                     static_cast<std::size_t>(solver->open_boundary_counters().n_inactive),

@@ -146,6 +146,7 @@ const std::vector<std::string>& run_config_keys() {
       // section 2.1: open boundaries and damping
       "open_boundaries", "inlet_x",   "outlet_x",       "buffer_layers",
       "inlet_file",    "current_file", "outlet_level",  "obc_det_min",
+      "inlet_vertical_velocity",
       "damping",       "damping_x0",  "damping_x1",     "damping_beta",
       "damping_components",
       // absorbing (Flather) open boundaries
@@ -285,6 +286,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   c.current_file = optional_file("current_file");
   c.outlet_level = r.f64("outlet_level");
   c.obc_det_min = r.non_negative("obc_det_min");
+  c.inlet_w_continuity = r.choice<bool>("inlet_vertical_velocity", {{"zero", false}, {"continuity", true}});
   if (c.open_boundaries) {
     if (!(c.outlet_x > c.inlet_x)) r.fail("outlet_x", "expected outlet_x > inlet_x");
     if (c.buffer_layers < 1) r.fail("buffer_layers", "expected at least 1 layer");
@@ -363,7 +365,9 @@ std::string format_run_config(const RunConfig& c) {
     << "\noutlet_x = " << c.outlet_x << "\nbuffer_layers = " << c.buffer_layers
     << "\ninlet_file = " << file_or_none(c.inlet_file)
     << "\ncurrent_file = " << file_or_none(c.current_file) << "\noutlet_level = " << c.outlet_level
-    << "\nobc_det_min = " << c.obc_det_min << "\ndamping = " << on_off(c.damping)
+    << "\nobc_det_min = " << c.obc_det_min
+    << "\ninlet_vertical_velocity = " << (c.inlet_w_continuity ? "continuity" : "zero")
+    << "\ndamping = " << on_off(c.damping)
     << "\ndamping_x0 = " << c.damping_x0 << "\ndamping_x1 = " << c.damping_x1
     << "\ndamping_beta = " << c.damping_beta << "\ndamping_components = " << comps
     << "\noutlet_absorption = " << (c.outlet_absorption ? "flather" : "none")

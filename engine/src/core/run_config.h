@@ -62,6 +62,9 @@ struct RunConfig {
   std::string current_file;  // "" when none (zero velocity imposed at the outlet)
   double outlet_level = 0;
   double obc_det_min = 0;
+  // inlet_vertical_velocity: false "zero" (the paper's vz = 0 in the inlet buffer), true
+  // "continuity" (physics/inlet_profile.h inlet_w_continuity)
+  bool inlet_w_continuity = false;
   bool damping = false;
   double damping_x0 = 0, damping_x1 = 0, damping_beta = 0;
   bool damping_x = false, damping_z = false;  // which velocity components are damped

@@ -96,6 +96,28 @@ WCF_HD inline float inlet_velocity(const InletFrame& f, int s, float z) {
   return section_profile(f.n_heights, f.heights, f.u + s * f.n_heights, zq);
 }
 
+// Vertical velocity of the inlet buffer from continuity, du/dx + dw/dz = 0 with w = 0 at the
+// bed (engine frame z = 0): w(z) = -int_0^z du/dx dz', du/dx the difference of the two innermost
+// sections' profiles over their spacing (the derivative between them). Composite Simpson over
+// 8 intervals: exact for the 1-3 height profiles below the sections' surfaces (polynomials of
+// degree <= 2). One section: no x derivative, w = 0. (docs/engine.md "Open boundaries and
+// damping": open_boundary.inlet_vertical_velocity = continuity.)
+WCF_HD inline float inlet_w_continuity(const InletFrame& f, float z) {
+  if (f.n_sections < 2 || !(z > 0.f)) return 0.f;
+  const int s1 = f.n_sections - 1, s0 = f.n_sections - 2;
+  const double dx = static_cast<double>(f.x_sections[s1]) - f.x_sections[s0];
+  if (dx == 0.0) return 0.f;
+  constexpr int kIntervals = 8;  // even
+  const double hz = static_cast<double>(z) / kIntervals;
+  double sum = 0.0;
+  for (int j = 0; j <= kIntervals; ++j) {
+    const float zj = static_cast<float>(j * hz);
+    const double du = static_cast<double>(inlet_velocity(f, s1, zj)) - inlet_velocity(f, s0, zj);
+    sum += (j == 0 || j == kIntervals ? 1.0 : (j % 2 ? 4.0 : 2.0)) * du;
+  }
+  return static_cast<float>(-(sum * hz / 3.0) / dx);
+}
+
 // ---- time interpolation of the inlet series (InletSeries::frame_at on the host and the CUDA
 // backend's per-evaluation frame kernel both use these, so the rule is written once).
 

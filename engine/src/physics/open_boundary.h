@@ -8,8 +8,10 @@
 // buffer, s > W beyond its far side.
 //
 // Imposed quantities: horizontal velocity (inlet series of the innermost section / current
-// profile, uniform in x: zone_velocity), vz = 0 (Verbrugge
-// et al. 2019: imposing the vertical orbital velocity gains nothing), surface height (buffer
+// profile, uniform in x: zone_velocity), vertical velocity vz = 0 (the paper, after Verbrugge
+// et al. 2019: imposing the vertical orbital velocity gains nothing) or, at the inlet with
+// inlet_w_continuity, w from continuity of the imposed u (inlet_profile.h inlet_w_continuity;
+// docs/stability.md "Velocity noise at the inlet's interface"), surface height (buffer
 // particles above it are inactive: outside the physics). Density: extrapolated from the fluid
 // at the ghost node mirrored across the interface, x_g = 2 x_i - x, z_g = z, with the
 // first-order corrected (Liu & Liu 2006) interpolation of mdbc.h:
@@ -55,6 +57,8 @@ struct ObcState {
   // Flather correction added to the imposed velocity of each zone, uniform over the depth
   // (physics/absorbing_boundary.h; 0 without absorption).
   float absorb_du[2] = {0.f, 0.f};
+  // Inlet buffer vz: 0 (the paper's) or 1 (continuity of the imposed u: zone_vertical_velocity).
+  int inlet_w_continuity = 0;
 };
 
 WCF_HD inline int zone_of_type(std::uint8_t t) { return t == kOutlet ? 1 : 0; }
@@ -82,6 +86,12 @@ WCF_HD inline float zone_velocity(const ObcState& s, int k, double x, double z) 
   (void)x;
   if (k == 1) return profile_linear(s.current, static_cast<float>(z)) + s.absorb_du[1];
   return inlet_velocity(s.inlet, s.inlet.n_sections - 1, static_cast<float>(z)) + s.absorb_du[0];
+}
+
+// Vertical velocity imposed on an active buffer particle of zone k at height z (file comment).
+WCF_HD inline float zone_vertical_velocity(const ObcState& s, int k, double z) {
+  if (k != 0 || !s.inlet_w_continuity) return 0.f;
+  return inlet_w_continuity(s.inlet, static_cast<float>(z));
 }
 
 // Life-cycle decision of one particle between steps (docs/engine.md).
@@ -276,7 +286,7 @@ WCF_HD inline BufferImposed buffer_impose_from_sums(std::uint32_t a, const ObcSt
   const int k = zone_of_type(P.type[a]);
   BufferImposed r;
   r.vx = zone_velocity(s, k, P.x[a], P.z[a]);
-  r.vz = 0.f;
+  r.vz = zone_vertical_velocity(s, k, P.z[a]);
   r.rho_dev = clamp_density(buffer_density_from_sums(a, k, s, P, ph, sums).rho_dev, s.dev_min, s.dev_max);
   return r;
 }

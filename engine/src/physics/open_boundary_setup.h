@@ -29,11 +29,11 @@
 namespace wcf {
 
 // The scalar part of an ObcState (zones, outlet level, current table, limits, absorbing
-// corrections); the inlet frame is filled by the caller.
+// corrections, the inlet's vz rule); the inlet frame is filled by the caller.
 WCF_HD inline void obc_state_fields(const BufferZone& inlet, const BufferZone& outlet,
                                     float outlet_level, const ProfileTable& current, float det_min,
                                     float dev_min, float dev_max, float du_inlet, float du_outlet,
-                                    ObcState& s) {
+                                    int inlet_w_continuity, ObcState& s) {
   s.zone[0] = inlet;
   s.zone[1] = outlet;
   s.outlet_level = outlet_level;
@@ -43,6 +43,7 @@ WCF_HD inline void obc_state_fields(const BufferZone& inlet, const BufferZone& o
   s.dev_max = dev_max;
   s.absorb_du[0] = du_inlet;
   s.absorb_du[1] = du_outlet;
+  s.inlet_w_continuity = inlet_w_continuity;
 }
 
 // inlet_file = none: still water imposed (one section, one height, u = 0, zs = d).
@@ -97,8 +98,8 @@ inline ObcState obc_state_host(const RunConfig& cfg, const BufferZone zones[2],
   obc_state_fields(zones[0], zones[1], static_cast<float>(cfg.outlet_level),
                    in.has_current ? in.current.table() : ProfileTable{},
                    static_cast<float>(cfg.obc_det_min), lim.dev_min, lim.dev_max,
-                   static_cast<float>(du[0]),
-                   static_cast<float>(du[1]), s);
+                   static_cast<float>(du[0]), static_cast<float>(du[1]),
+                   cfg.inlet_w_continuity ? 1 : 0, s);
   return s;
 }
 

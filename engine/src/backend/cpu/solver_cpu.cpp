@@ -512,10 +512,11 @@ class SolverCpu final : public Solver {
     resize_work(ps_.size());
   }
 
-  // Before each force evaluation: imposed velocity (vz = 0) and extrapolated density of every
-  // active buffer particle at time t. The density reads fluid (type 0) neighbours only, so
-  // the buffer values can be written in place. In the corrector the imposed velocity is also
-  // the velocity of the step (midpoint rule for the buffer positions: x^{n+1} = x^n + dt u).
+  // Before each force evaluation: imposed velocity (vz: zone_vertical_velocity) and extrapolated
+  // density of every active buffer particle at time t. The density reads fluid (type 0)
+  // neighbours only, so the buffer values can be written in place. In the corrector the imposed
+  // velocity is also the velocity of the step (midpoint rule for the buffer positions:
+  // x^{n+1} = x^n + dt u, z^{n+1} = z^n + dt w).
   void impose_buffer_conditions(double t, bool corrector) {
     if (!obc_on()) return;
     const ObcState st = obc_state(t);

@@ -935,6 +935,7 @@ struct ObcParams {
   AbsorbingStrip strip[2];
   double h0[2] = {0, 0};
   double dp = 0, gravity = 0, depth = 0, tau[2] = {0, 0}, outlet_target = 0;
+  int inlet_w_continuity = 0;  // the inlet buffer's vz rule (ObcState)
 };
 
 // ObcState at t (mid = 0) or t + dt/2 (mid = 1), with the absorbing corrections now in the
@@ -948,7 +949,8 @@ __global__ void obc_state_kernel(ObcParams O, int mid, ObcState* st, Control* ct
   __shared__ InletRowWeight s_rw;
   if (threadIdx.x == 0) {
     obc_state_fields(O.zone[0], O.zone[1], O.outlet_level, O.current, O.det_min, O.dev_min,
-                     O.dev_max, static_cast<float>(ctl->du[0]), static_cast<float>(ctl->du[1]), *st);
+                     O.dev_max, static_cast<float>(ctl->du[0]), static_cast<float>(ctl->du[1]),
+                     O.inlet_w_continuity, *st);
     if (O.has_inlet) {
       inlet_frame_header(O.series, st->inlet);
       s_rw = inlet_row_weight_from(O.series.t, O.series.n_rows, t, ctl->inlet_row[mid]);
@@ -1550,6 +1552,7 @@ class SolverCuda final : public Solver {
     O.still_water_level = static_cast<float>(cfg.still_water_level);
     O.outlet_level = static_cast<float>(cfg.outlet_level);
     O.det_min = static_cast<float>(cfg.obc_det_min);
+    O.inlet_w_continuity = cfg.inlet_w_continuity ? 1 : 0;
     const GuardLimits lim = guard_limits(cfg);
     O.dev_min = lim.dev_min;
     O.dev_max = lim.dev_max;
