@@ -383,6 +383,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         s.add_argument("--scale", choices=("device", "small", "focus", "mid"), default="device")
         s.add_argument("--axes", help="comma-separated: steepness, opposing, coarse, low_c0, cfl, long (default all)")
         s.add_argument("--match", help="only the points whose label contains this text (several: A|B)")
+        s.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                       help="a gencase --set added to every point after its own (repeatable), e.g. "
+                            "open_boundary.inlet_vertical_velocity=continuity (the paper cases say zero)")
         if name == "run":
             s.add_argument("--out", default=str(ROOT / "run" / "stability"))
             s.add_argument("--engine", default=str(ROOT / "build" / "engine" / "wcf-engine"))
@@ -412,6 +415,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
     pts = [pt for a in axes for pt in lad[a]
            if not args.match or any(m in pt.label for m in args.match.split("|"))]
+    for item in args.set:
+        if "=" not in item or not item.partition("=")[0].strip():
+            print(f"stability: error: --set {item!r}: expected FIELD=VALUE", file=sys.stderr)
+            return 2
+    if args.set:
+        pts = [replace(pt, overrides=pt.overrides + tuple(args.set)) for pt in pts]
     if args.cmd == "list":
         for pt in pts:
             print(f"{pt.axis:10s} {pt.label:32s} {pt.xml.name} {' '.join(pt.overrides)}")

@@ -31,7 +31,7 @@ CASES = {"test03": ROOT / "cases/paper/test03_focused_wave.xml",
          "test12": ROOT / "cases/paper/test12_focused_power_opposing.xml"}
 DOMAIN = 11.0  # the paper's measured domain [m] before the damping zone (x0 of the damping zone)
 COLUMNS = ["case", "point", "axis", "profile", "dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "absorb",
-           "length_m",
+           "inlet_w", "length_m",
            "t_focus", "t_end", "rmse_eta", "rmse_u", "rmse_w", "rmse_mean", "wall_s", "engine_s",
            "particles", "steps", "card", "backend", "status", "reason"]
 INLETS = ("h1", "h3", "h5", "exact")
@@ -42,6 +42,10 @@ BEDS = {"case": None, "noslip": 1.0, "freeslip": 0.0}
 # open boundaries"). With waves in test 3 (dp 0.06, 10.1 s, CPU) Flather evened the inlet's
 # exchange and halved the level offset but moved u and w in opposite directions: docs/tradeoff.md.
 ABSORBS = ("case", "none", "flather")
+# the inlet buffer's vertical velocity (open_boundary.inlet_vertical_velocity): the case's own
+# (the paper cases say zero, the paper's; gencase's default is continuity), or forced zero / continuity (docs/engine.md "Open
+# boundaries and damping"; docs/stability.md "Velocity noise at the inlet's interface")
+INLET_WS = ("case", "zero", "continuity")
 
 
 def _campaign():
@@ -69,6 +73,7 @@ class Point:
     cfl: float = 0.2
     bed: str = "case"  # a key of BEDS
     absorb: str = "case"  # one of ABSORBS
+    inlet_w: str = "case"  # one of INLET_WS
     t_focus: float | None = None
     t_end: float | None = None
 
@@ -77,6 +82,7 @@ class Point:
         return (f"dp{self.dp:g}_c{self.c0:g}_{self.eos}_{self.inlet}_damp{self.damping_m:g}_cfl{self.cfl:g}"
                 + (f"_{self.bed}" if self.bed != "case" else "")
                 + (f"_in{self.absorb}" if self.absorb != "case" else "")
+                + (f"_w{self.inlet_w}" if self.inlet_w != "case" else "")
                 + (f"_tf{self.t_focus:g}" if self.t_focus is not None else "")
                 + (f"_te{self.t_end:g}" if self.t_end is not None else ""))
 
@@ -92,6 +98,8 @@ class Point:
             raise ValueError(f"bed {self.bed!r}: expected one of {', '.join(BEDS)}")
         if self.absorb not in ABSORBS:
             raise ValueError(f"absorb {self.absorb!r}: expected one of {', '.join(ABSORBS)}")
+        if self.inlet_w not in INLET_WS:
+            raise ValueError(f"inlet_w {self.inlet_w!r}: expected one of {', '.join(INLET_WS)}")
         L = self.length()
         out = [f"particles.dp={self.dp:g}", f"constants.c0={self.c0:g}", f"physics.eos={self.eos}",
                f"physics.cfl={self.cfl:g}", f"geometry.length={L:.10g}", f"damping.x0={DOMAIN:g}",
@@ -104,6 +112,8 @@ class Point:
             out.append(f"physics.visc_boundary_factor={BEDS[self.bed]:g}")
         if self.absorb != "case":
             out.append(f"open_boundary.inlet_absorption={self.absorb}")
+        if self.inlet_w != "case":
+            out.append(f"open_boundary.inlet_vertical_velocity={self.inlet_w}")
         if self.t_focus is not None:
             out.append(f"waves.t_focus={self.t_focus:g}")
         if self.t_end is not None:
@@ -124,10 +134,11 @@ def profiles(fine: bool = False, t_focus_cpu: float = 10.0) -> dict[str, Profile
                     {"dp": dps, "c0": c0s, "eos": ("morris", "tait"), "eos_c0": (("tait", 175.4),),
                      "inlet": INLETS, "damping_m": (6.0, 11.0), "cfl": (0.1, 0.15, 0.2, 0.25, 0.3),
                      "dp_x_c0": tuple((d, c) for d in dps for c in c0s), "bed": ("noslip", "freeslip"),
-                     "absorb": ("flather",)})
+                     "absorb": ("flather",), "inlet_w": ("continuity",)})
     cpu = Profile(Point(dp=0.06, c0=43.8, damping_m=6.0, t_focus=t_focus_cpu, t_end=t_focus_cpu + 0.1),
                   {"cfl": (0.3,), "eos": ("tait",), "inlet": ("exact", "h1", "h5"), "c0": (77.5,),
-                   "damping_m": (11.0,), "dp": (0.05,), "bed": ("noslip", "freeslip"), "absorb": ("flather",)})
+                   "damping_m": (11.0,), "dp": (0.05,), "bed": ("noslip", "freeslip"), "absorb": ("flather",),
+                   "inlet_w": ("continuity",)})
     return {"paper": paper, "cpu": cpu}
 
 
@@ -181,7 +192,7 @@ def point_row(case: str, profile: str, axis: str, p: Point, case_dir: Path) -> d
     """One CSV row: settings, RMSEs (Eqs. 33-35 by postproc compare), wall time, particles, steps, card."""
     row = {k: "" for k in COLUMNS}
     row.update(case=case, point=p.name, axis=axis, profile=profile, dp=p.dp, c0=p.c0, eos=p.eos,
-               inlet=p.inlet, damping_m=p.damping_m, cfl=p.cfl, bed=p.bed, absorb=p.absorb,
+               inlet=p.inlet, damping_m=p.damping_m, cfl=p.cfl, bed=p.bed, absorb=p.absorb, inlet_w=p.inlet_w,
                length_m=round(p.length(), 6))
     try:
         doc = json.loads((case_dir / "case.json").read_text(encoding="utf-8"))
@@ -258,6 +269,16 @@ def recommend(rows: Sequence[dict], err: str = "rmse_mean", cost: str = "wall_s"
     return next(r for r in front if _f(r[err]) <= (1.0 + within) * best)
 
 
+def with_particle_steps(rows: Sequence[dict]) -> list[dict]:
+    """The rows with a derived cost column particle_steps = particles * steps: the work of a point,
+    independent of the card and of how many runs shared it (where wall times do not compare)."""
+    out = []
+    for r in rows:
+        work = _f(r.get("particles")) * _f(r.get("steps"))
+        out.append({**r, "particle_steps": work if math.isfinite(work) else ""})
+    return out
+
+
 def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s") -> Path:
     import matplotlib
 
@@ -265,6 +286,8 @@ def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s"
     import matplotlib.pyplot as plt
 
     rows = read_csv(csv_path)
+    if cost == "particle_steps":
+        rows = with_particle_steps(rows)
     done = [r for r in rows if r.get("status") == "done" and math.isfinite(_f(r.get(err)))]
     if not done:
         raise ValueError(f"{csv_path}: no finished point with {err}")
@@ -279,7 +302,8 @@ def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s"
                         f"damp {r['damping_m']} m, CFL {r['cfl']}"
                         + (f", bed {r['bed']}" if r.get("bed") not in (None, "", "case") else "")
                         + (f", inlet absorption {r['absorb']}" if r.get("absorb") not in (None, "", "case")
-                           else ""),
+                           else "")
+                        + (f", inlet w {r['inlet_w']}" if r.get("inlet_w") not in (None, "", "case") else ""),
                         (_f(r[cost]), _f(r[q])),
                         fontsize=6.5, xytext=(4, 4 if i % 2 == 0 else -18), textcoords="offset points")
         rec = recommend(pts, q, cost)
@@ -288,7 +312,7 @@ def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s"
                        label="recommended (cheapest within 10 % of best)")
         ax.set_xscale("log")
         ax.set_xlabel({"wall_s": "wall time per run [s]", "engine_s": "engine wall time [s]",
-                       "steps": "time steps"}.get(cost, cost))
+                       "steps": "time steps", "particle_steps": "particles x time steps"}.get(cost, cost))
         ax.set_ylabel(q + (" (mean of eta, u, w)" if q == "rmse_mean" else ""))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
@@ -305,12 +329,12 @@ def plot(csv_path: Path, png: Path, err: str = "rmse_mean", cost: str = "wall_s"
 # command line
 
 def _parse_value(field_name: str, text: str) -> object:
-    return text if field_name in ("eos", "inlet", "bed", "absorb") else float(text)
+    return text if field_name in ("eos", "inlet", "bed", "absorb", "inlet_w") else float(text)
 
 
 def apply_base(prof: Profile, base: Sequence[str], only: Sequence[str]) -> Profile:
     """--base FIELD=VALUE changes the base point; --only AXIS=V1/V2 keeps those values of an axis
-    (simple axes: dp, c0, eos, inlet, damping_m, cfl, bed, absorb)."""
+    (simple axes: dp, c0, eos, inlet, damping_m, cfl, bed, absorb, inlet_w)."""
     b = prof.base
     for item in base:
         k, _, v = item.partition("=")
@@ -443,7 +467,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("csv")
     s.add_argument("--out", help="PNG (default: the CSV's name with .png)")
     s.add_argument("--error", default="rmse_mean", help="error column of the left panel (default rmse_mean)")
-    s.add_argument("--cost", default="wall_s", help="cost column (default wall_s; engine_s, steps)")
+    s.add_argument("--cost", default="wall_s", help="cost column (default wall_s; engine_s, steps, particle_steps = particles x steps, "
+                        "for points that shared a card or ran on different ones)")
     s.set_defaults(func=cmd_plot)
     return p
 

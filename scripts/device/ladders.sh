@@ -2,6 +2,8 @@
 # One device call (from a bundle of scripts/device-bundle): stability ladders at the device scale on the GPU.
 # AXES (default steepness,opposing), JOBS (default 4), MATCH (optional), KT (the ladder's time limit, s,
 # default 540), WORK (the stability tool's --out, default /tmp/stab; give two ladders of one call their own),
+# SET (optional, a gencase FIELD=VALUE added to every point: scripts/stability --set, e.g.
+# open_boundary.inlet_vertical_velocity=continuity),
 # KEEP=1 (keep stable points' case folders and report each: the eta gauges at x = 3, 4.5, 5.5, 6.5, 8 m,
 # scripts/fast_particles.py, and the last snapshot, gzipped). Each point's run.log and log.csv, and the
 # reports, land in OUT/cases/NAME/ (tar OUT in the call: the tool brings back 8 files).
@@ -12,6 +14,7 @@ export LD_LIBRARY_PATH=$R/lib WCF_PYTHON=$(command -v python3) PYTHONPATH=$R/gen
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$O/gpu.txt"; date -u
 m=(); [ -n "${MATCH:-}" ] && m=(--match "$MATCH")
 k=(); [ "${KEEP:-0}" = 1 ] && k=(--keep)
+[ -n "${SET:-}" ] && k+=(--set "$SET")
 timeout "${KT:-540}" scripts/stability run --scale device --axes "${AXES:-steepness,opposing}" "${m[@]}" "${k[@]}" \
    --backend cuda --jobs "${JOBS:-4}" --engine "$R/${NEW:-build/engine}/wcf-engine" --out "$W" > "$O/stability.txt" 2>&1
 rc=$?; echo "stability rc $rc"; tail -30 "$O/stability.txt"; cp "$W"/stability.* "$O"/ 2>/dev/null

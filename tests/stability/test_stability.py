@@ -155,6 +155,20 @@ def test_timeout_option_sets_every_points_limit_and_refuses_nonsense(stab, tmp_p
     assert stab.main([*base, "--timeout", "0"]) == 2 and not seen
 
 
+def test_set_option_adds_an_override_to_every_point(stab, tmp_path, monkeypatch):
+    """`--set FIELD=VALUE` goes after each point's own overrides (so it wins where both set a
+    field), on every point; a malformed one is refused before anything runs."""
+    seen: list = []
+    monkeypatch.setattr(stab, "run_points", lambda pts, *a, **k: seen.extend(pts) or [])
+    base = ["run", "--scale", "focus", "--axes", "steepness,opposing", "--out", str(tmp_path)]
+    extra = "open_boundary.inlet_vertical_velocity=continuity"
+    assert stab.main([*base, "--set", extra]) == 0
+    assert len(seen) == 12 and all(p.overrides[-1] == extra for p in seen)
+    assert all(extra not in p.overrides for a in ("steepness", "opposing") for p in stab.ladders("focus")[a])
+    seen.clear()
+    assert stab.main([*base, "--set", "novalue"]) == 2 and not seen
+
+
 def test_snapshot_checks_find_the_fastest_fluid_particle_and_the_first_non_finite_field(stab, tmp_path):
     # three snapshots: the fastest fluid particle (|v| = 5 m/s, a 3-4-5 triangle) is in the second, a
     # faster boundary particle (type 1) in the third must not count; then a NaN in vz is named

@@ -27,7 +27,7 @@ def test_grid_is_one_axis_at_a_time_plus_the_cross():
         if axis in ("base", "dp_x_c0", "eos_c0"):
             continue
         # exactly one setting differs from the base
-        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "absorb")
+        diff = [f for f in ("dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "absorb", "inlet_w")
                 if getattr(p, f) != getattr(base, f)]
         assert diff == [axis], (axis, p)
     # 6 dp x 4 c0 cross, every pair present
@@ -98,6 +98,17 @@ def test_point_overrides_make_a_valid_case(tmp_path):
     assert "inlet_absorption = flather" in (tmp_path / "fl" / "run.conf").read_text()
     with pytest.raises(ValueError, match="absorb"):
         T.Point(dp=0.02, c0=109.6, absorb="sponge").overrides()
+    # the inlet buffer's vertical velocity: the case's own unless forced; gencase writes it
+    assert not any("inlet_vertical_velocity" in o for o in p.overrides())
+    wc = T.Point(dp=0.06, c0=43.8, inlet_w="continuity", t_end=0.2)
+    assert wc.name.endswith("_wcontinuity_te0.2")
+    argv = [str(T.CASES["test03"]), str(tmp_path / "wc")]
+    for o in wc.overrides():
+        argv += ["--set", o]
+    assert main(argv) == 0
+    assert "inlet_vertical_velocity = continuity" in (tmp_path / "wc" / "run.conf").read_text()
+    with pytest.raises(ValueError, match="inlet_w"):
+        T.Point(dp=0.02, c0=109.6, inlet_w="theory").overrides()
 
 
 def _rows(pairs):
@@ -124,6 +135,11 @@ def test_csv_roundtrip_and_plot(tmp_path):
     assert list(back[0]) == T.COLUMNS and len(back) == 2
     png = T.plot(path, tmp_path / "t.png")
     assert png.stat().st_size > 10_000
+    # the card-independent cost: particles x steps, derived from the CSV's columns
+    work = T.with_particle_steps([{**rows[0], "particles": 1000, "steps": 250}, {**rows[1], "steps": ""}])
+    assert work[0]["particle_steps"] == 250_000 and work[1]["particle_steps"] == ""
+    T.write_csv(path, [{**rows[0], "particles": 1000, "steps": 250}, {**rows[1], "particles": 2000, "steps": 500}])
+    assert T.plot(path, tmp_path / "w.png", cost="particle_steps").stat().st_size > 10_000
     T.write_csv(path, [{**rows[0], "status": "failed"}])
     with pytest.raises(ValueError, match="no finished point"):
         T.plot(path, tmp_path / "u.png")
