@@ -10,7 +10,8 @@
   <physics eos="morris" boundary="mdbc" visc_alpha="0.01" density_diffusion="fourtakas" delta="0.1" cfl="0.2"/>
   <geometry kind="flume" length="18" depth="1.5" height="3"/>
   <waves kind="irregular" spectrum="jonswap" gamma="3.3" hs="0.10" tp="2"/>
-  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- w = 0 in the inlet buffer, the paper's; gencase's default is w from continuity (docs/case-format.md) -->
+  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3" inlet_vertical_velocity="zero"/>
   <!-- paper section 3.3: both components, beta 10 (linear waves alone) -->
   <damping x0="12" x1="18" beta="10" components="xz"/>
   <run t_end="40" dt_out="0.05"/>

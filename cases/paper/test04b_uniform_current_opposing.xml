@@ -17,7 +17,8 @@
            visc_boundary_factor="0" pressure_reference="on"/>
   <geometry kind="flume" length="11" depth="1.5" height="3"/>
   <current kind="uniform" surface_velocity="-0.10"/>
-  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- w = 0 in the inlet buffer, the paper's; gencase's default is w from continuity (docs/case-format.md) -->
+  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3" inlet_vertical_velocity="zero"/>
   <run t_end="32" dt_out="0.05"/>
   <!-- mid-domain gauges; velocity at z/d = -1/3 (engine z = 1 m) -->
   <gauges>

@@ -17,7 +17,8 @@
   <current kind="power" surface_velocity="0.09" exponent="0.3333333333333333"/>
   <!-- inlet_model auto: the theory at every buffer row for the power law (a 3-height parabola misses
        it by 9.3 %, docs/theory.md) -->
-  <open_boundary buffer_layers="8" inlet_model="auto" inlet_sections="3"/>
+  <!-- w = 0 in the inlet buffer, the paper's; gencase's default is w from continuity (docs/case-format.md) -->
+  <open_boundary buffer_layers="8" inlet_model="auto" inlet_sections="3" inlet_vertical_velocity="zero"/>
   <run t_end="32" dt_out="0.05"/>
   <!-- mid-domain gauges; velocity at z/d = -1/3 (engine z = 1 m) -->
   <gauges>

@@ -11,7 +11,8 @@
   <geometry kind="flume" length="22" depth="1.5" height="3"/>
   <waves kind="focused" spectrum="jonswap" gamma="3.3" focus_amplitude="0.05" tp="3" x_focus="5.5" t_focus="16"/>
   <current kind="linear" surface_velocity="0.15"/>
-  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3"/>
+  <!-- w = 0 in the inlet buffer, the paper's; gencase's default is w from continuity (docs/case-format.md) -->
+  <open_boundary buffer_layers="8" inlet_heights="3" inlet_sections="3" inlet_vertical_velocity="zero"/>
   <!-- paper section 3.3: vertical only, beta 300 (Stokes drift / current) -->
   <damping x0="11" x1="22" beta="300" components="z"/>
   <run t_end="32" dt_out="0.05"/>

@@ -280,15 +280,20 @@ def test_flume_with_waves_writes_inlet_files(tmp_path, write_case, run_cli):
 
 
 def test_inlet_vertical_velocity_reaches_run_conf(tmp_path, write_case, run_cli):
-    """open_boundary.inlet_vertical_velocity: "zero" unless the case says (the paper's), the
-    case's value in run.conf, anything else refused naming the element, nothing written."""
+    """open_boundary.inlet_vertical_velocity: "continuity" unless the case says (the paper cases
+    say "zero", the paper's), the case's value in run.conf, anything else refused naming the
+    element, nothing written."""
     def key(out: Path) -> str:
         conf = dict(l.split(" = ", 1) for l in (out / "run.conf").read_text().splitlines() if " = " in l)
         return conf["inlet_vertical_velocity"]
 
     case = write_case(FLUME_WAVES)
-    assert key(generate(run_cli, case, tmp_path / "a")) == "zero"
-    assert key(generate(run_cli, case, tmp_path / "b", "open_boundary.inlet_vertical_velocity=continuity")) == "continuity"
+    assert key(generate(run_cli, case, tmp_path / "a")) == "continuity"
+    assert key(generate(run_cli, case, tmp_path / "b", "open_boundary.inlet_vertical_velocity=zero")) == "zero"
+    from gencase.cli import load
+
+    for xml in sorted((Path(__file__).resolve().parents[2] / "cases" / "paper").glob("*.xml")):
+        assert load(str(xml), [])[1].config.open_boundary.inlet_vertical_velocity == "zero", xml.name
     xml = FLUME_WAVES.replace("<run ", '<open_boundary inlet_vertical_velocity="theory"/>\n  <run ')
     assert xml != FLUME_WAVES
     bad = write_case(xml)
