@@ -127,6 +127,16 @@ Diff compare(const ParticleSet& a, const ParticleSet& b) {
   return d;
 }
 
+// n steps of each backend side by side; a failed step ends the test (fatal failure).
+void step_both(Solver& cpu, Solver& gpu, int n) {
+  for (int i = 0; i < n; ++i) {
+    const StepReport rc = cpu.step(1.0);
+    const StepReport rg = gpu.step(1.0);
+    ASSERT_FALSE(rc.failed) << rc.instability.describe();
+    ASSERT_FALSE(rg.failed) << rg.instability.describe();
+  }
+}
+
 long long count_diff(std::size_t a, std::size_t b) { return std::llabs((long long)a - (long long)b); }
 
 // Fluid mass balance of one backend, in particles: n_fluid(t) - n_fluid(0) = in - out exactly
@@ -263,12 +273,8 @@ TEST(CudaObc, StripTargetsAndAnOutletStripAheadMatchCpu) {
   }
   auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
   auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
-  for (int i = 0; i < 300; ++i) {
-    const StepReport rc = cpu->step(1.0);
-    const StepReport rg = gpu->step(1.0);
-    ASSERT_FALSE(rc.failed) << rc.instability.describe();
-    ASSERT_FALSE(rg.failed) << rg.instability.describe();
-  }
+  step_both(*cpu, *gpu, 300);
+  if (HasFatalFailure()) return;
   const OpenBoundaryCounters oc = cpu->open_boundary_counters(), og = gpu->open_boundary_counters();
   for (int k = 0; k < 2; ++k) {
     EXPECT_NEAR(og.eta_raw[k], oc.eta_raw[k], 1e-5) << "zone " << k;
@@ -309,12 +315,8 @@ TEST(CudaObc, InletVerticalVelocityFromContinuityMatchesCpu) {
   }
   auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
   auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
-  for (int i = 0; i < 300; ++i) {
-    const StepReport rc = cpu->step(1.0);
-    const StepReport rg = gpu->step(1.0);
-    ASSERT_FALSE(rc.failed) << rc.instability.describe();
-    ASSERT_FALSE(rg.failed) << rg.instability.describe();
-  }
+  step_both(*cpu, *gpu, 300);
+  if (HasFatalFailure()) return;
   const ParticleSet& pc = cpu->particles();
   float wmax = 0.f;
   for (std::size_t i = 0; i < pc.size(); ++i)
