@@ -42,9 +42,10 @@ BEDS = {"case": None, "noslip": 1.0, "freeslip": 0.0}
 # open boundaries"). With waves in test 3 (dp 0.06, 10.1 s, CPU) Flather evened the inlet's
 # exchange and halved the level offset but moved u and w in opposite directions: docs/tradeoff.md.
 ABSORBS = ("case", "none", "flather")
-# the inlet buffer's vertical velocity (open_boundary.inlet_vertical_velocity): the case's own
-# (the paper cases say zero, the paper's; gencase's default is continuity), or forced zero / continuity (docs/engine.md "Open
-# boundaries and damping"; docs/stability.md "Velocity noise at the inlet's interface")
+# the inlet buffer's vertical velocity (open_boundary.inlet_vertical_velocity): the case's own (the
+# paper cases say zero, the paper's; gencase's default is continuity), or forced zero / continuity
+# (docs/engine.md "Open boundaries and damping"; docs/stability.md "Velocity noise at the inlet's
+# interface")
 INLET_WS = ("case", "zero", "continuity")
 
 
