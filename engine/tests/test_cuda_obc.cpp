@@ -304,26 +304,34 @@ TEST(CudaObc, InletVerticalVelocityFromContinuityMatchesCpu) {
   s.x_sections = {-6.0 * dp, -2.0 * dp};
   s.zs.clear();
   s.u.clear();
+  // No ramp: the 300 steps below cover 0.18 s, over which a ramp of one period would leave w at a
+  // few 1e-4 m/s, too small for the comparison to mean anything.
   for (int r = 0; r < s.n_rows; ++r) {
-    const double t = s.t[r], ramp = std::min(1.0, t / T);
+    const double t = s.t[r];
     for (double xs : s.x_sections) {
       const double ph = std::sin(om * t - k * xs);
-      s.zs.push_back(float(d + ramp * a * ph));
+      s.zs.push_back(float(d + a * ph));
       for (double zh : s.heights)
-        s.u.push_back(float(U + ramp * a * om * std::cosh(k * zh) / std::sinh(k * d) * ph));
+        s.u.push_back(float(U + a * om * std::cosh(k * zh) / std::sinh(k * d) * ph));
     }
   }
   auto cpu = make_cpu_solver(f.cfg, f.ps, f.obc);
   auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
-  step_both(*cpu, *gpu, 300);
-  if (HasFatalFailure()) return;
-  const ParticleSet& pc = cpu->particles();
+  // w follows cos(om t - k x) and passes a node near the last step, so its largest value over
+  // the run (a om sinh(k z) / sinh(k d) cos(k x) at the start: about 0.05 m/s at the top rows)
+  // is what shows the buffer moves vertically.
   float wmax = 0.f;
-  for (std::size_t i = 0; i < pc.size(); ++i)
-    if (pc.type[i] == kInlet) wmax = std::max(wmax, std::fabs(pc.vz[i]));
-  EXPECT_GT(wmax, 1e-3f);  // the inlet buffer moves vertically
+  for (int i = 0; i < 300; ++i) {
+    step_both(*cpu, *gpu, 1);
+    if (HasFatalFailure()) return;
+    const ParticleSet& p = cpu->particles();
+    for (std::size_t j = 0; j < p.size(); ++j)
+      if (p.type[j] == kInlet) wmax = std::max(wmax, std::fabs(p.vz[j]));
+  }
+  EXPECT_GT(wmax, 0.4 * a * om);
+  const ParticleSet& pc = cpu->particles();
   const Diff dd = compare(pc, gpu->particles());
-  std::printf("[cuda obc, inlet w] max |w| in the inlet buffer %.4g m/s; max |cpu-gpu|: pos %.3g m, "
+  std::printf("[cuda obc, inlet w] max |w| in the inlet buffer over the run %.4g m/s; max |cpu-gpu|: pos %.3g m, "
               "vel %.3g m/s, rho %.3g kg/m^3\n", wmax, dd.pos, dd.vel, dd.rho);
   EXPECT_LT(dd.pos, 2e-5);
   EXPECT_LT(dd.vel, 2e-3);
