@@ -32,7 +32,8 @@ CASES = {"test03": ROOT / "cases/paper/test03_focused_wave.xml",
 DOMAIN = 11.0  # the paper's measured domain [m] before the damping zone (x0 of the damping zone)
 COLUMNS = ["case", "point", "axis", "profile", "dp", "c0", "eos", "inlet", "damping_m", "cfl", "bed", "absorb",
            "inlet_w", "length_m",
-           "t_focus", "t_end", "rmse_eta", "rmse_u", "rmse_w", "rmse_mean", "wall_s", "engine_s",
+           "t_focus", "t_end", "rmse_eta", "rmse_u", "rmse_w", "rmse_mean", "rmse_u_gauge", "rmse_w_gauge",
+           "wall_s", "engine_s",
            "particles", "steps", "card", "backend", "status", "reason"]
 INLETS = ("h1", "h3", "h5", "exact")
 # bed friction: the case's own physics.visc_boundary_factor, or forced no-slip (1) / free-slip (0)
@@ -222,6 +223,9 @@ def point_row(case: str, profile: str, axis: str, p: Point, case_dir: Path) -> d
                rmse_w=vals[2] if vals[2] is not None else "")
     if all(v is not None and math.isfinite(v) for v in vals):
         row["rmse_mean"] = round(sum(vals) / 3.0, 6)  # type: ignore[arg-type]
+    # u and w at the velocity gauge over eta's window (postproc compare since 2026-12-24): the
+    # time-series counterpart of the single-instant profiles above
+    row.update(rmse_u_gauge=r.get("rmse_vx_gauge", ""), rmse_w_gauge=r.get("rmse_vz_gauge", ""))
     return row
 
 

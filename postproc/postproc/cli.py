@@ -231,7 +231,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
              + (f"; profiles at x = {p.profile_x} m, u at t = {p.u_time} s, w at t = {p.w_time} s"
                 if p.profile_x is not None else ""))
     _rmse_outputs(out, name, {q: res[q] for q in ("rmse_eta", "rmse_vx", "rmse_vz", "rmse_eta_level_removed",
-                                                  "rmse_eta_alt_threshold", "rmse_eta_stream_function")
+                                                  "rmse_eta_alt_threshold", "rmse_eta_stream_function",
+                                                  "rmse_vx_gauge", "rmse_vz_gauge")
                               if q in res},
                   "RMSE against the case theory (Eqs. 33-35)", where
                   + f"; rmse_eta_level_removed: Eq. 33 with the window's mean level offset"
@@ -241,7 +242,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
                      " tank's unbiased threshold at the paper's depth and c0, docs/postproc.md)"
                      if "rmse_eta_alt_threshold" in res else "")
                   + ("; rmse_eta_stream_function: Eq. 33 against the stream-function wave of the same"
-                     " H and T" if "rmse_eta_stream_function" in res else ""))
+                     " H and T" if "rmse_eta_stream_function" in res else "")
+                  + ("; rmse_vx_gauge, rmse_vz_gauge: u and w at the velocity gauge over eta's window,"
+                     " over max |theory| there (no paper value)" if "rmse_vx_gauge" in res else ""))
     print(f"wrote {out}")
     return 0
 

@@ -5,6 +5,8 @@ For a case directory (gencase + engine output) this module measures, with the ga
 
 * the surface-elevation time series at a gauge against theory over a window, and its RMSE (Eq. 33);
 * horizontal and vertical velocity profiles over depth at an instant, and their RMSE (Eqs. 34-35);
+* the velocity gauge's u and w time series over eta's window, and their RMSE (Eqs. 34-35's
+  normalisation over the window; not in the paper);
 * the mean current profile over a time window with its standard deviation, against the target U_c(z).
 
 What the paper measured for each kind of case (:func:`paper_protocol`):
@@ -47,7 +49,7 @@ from .gauges import (PAPER_SETTINGS_FRACTION, FluidCloud, SurfaceMethod, load_ca
                      surface_profiles, velocity_at_points)
 from .probes import case_probes
 from .reference import CaseReference, load_reference, stream_function_eta
-from .rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile
+from .rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile, rmse_series
 from .runconf import KernelParams, read_run_conf
 from .snapshot import list_snapshots, read_snapshot
 
@@ -387,6 +389,9 @@ def compare_case(case_dir: str | Path, protocol: Protocol | None = None,
         out["eta_level_offset_alt_threshold_m"] = eta_level_offset(w["eta_alt"], w["eta_theory"])
     if vel is not None:
         out["vel_series"] = vel
+        wv = window(vel, *protocol.eta_window)  # the velocity gauge over eta's window
+        out["rmse_vx_gauge"] = rmse_series(wv["u"], wv["u_theory"])
+        out["rmse_vz_gauge"] = rmse_series(wv["w"], wv["w_theory"])
     if protocol.eta_profile_time is not None and protocol.eta_profile_range is not None:
         out["eta_profile"] = eta_profile_vs_theory(case_dir, ref, *protocol.eta_profile_range,
                                                    protocol.eta_profile_time, params, method)

@@ -65,3 +65,15 @@ def rmse_profile(measured: ArrayLike, theory: ArrayLike, theory_max_abs: float) 
         raise ValueError("RMSE(v), Eqs. 34-35: the normalising maximum is below the profile's own "
                          "maximum; it must be the maximum over all time")
     return float(np.sqrt(np.mean((m - t) ** 2)) / theory_max_abs)
+
+
+def rmse_series(measured: ArrayLike, theory: ArrayLike) -> float:
+    """RMSE of a velocity gauge's time series over its window, over max |theory| in that window:
+    Eqs. 34-35's normalisation applied to a time series at one point instead of a profile at one
+    instant (not in the paper; docs/postproc.md "Velocity at the gauge"). One instant's profile
+    carries the particle noise of that instant; a series over the window averages it out."""
+    m, t = _checked(measured, theory, "RMSE of a velocity series")
+    peak = float(np.abs(t).max())
+    if not peak > 0:
+        raise ValueError("RMSE of a velocity series: the theory is zero over the whole window")
+    return float(np.sqrt(np.mean((m - t) ** 2)) / peak)

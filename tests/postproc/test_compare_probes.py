@@ -62,7 +62,7 @@ def test_the_probe_series_give_the_snapshots_rmse(focused_case: Path, tmp_path: 
     write_probes(case)
     probes = compare_case(case)
     assert probes["series_source"] == "probes"
-    for q in ("rmse_eta", "rmse_vx", "rmse_vz", "eta_level_offset_m"):
+    for q in ("rmse_eta", "rmse_vx", "rmse_vz", "rmse_vx_gauge", "rmse_vz_gauge", "eta_level_offset_m"):
         assert probes[q] == pytest.approx(snaps[q], rel=1e-9, abs=1e-12), q
     assert "rmse_eta_alt_threshold" not in probes and "rmse_eta_alt_threshold" in snaps
     np.testing.assert_allclose(probes["vel_series"]["u"], snaps["vel_series"]["u"], rtol=0, atol=1e-12)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from postproc.rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile
+from postproc.rmse import eta_level_offset, rmse_eta, rmse_eta_level_removed, rmse_profile, rmse_series
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -51,6 +51,21 @@ def test_rmse_profile_normalises_by_the_maximum_over_all_time() -> None:
     assert rmse_profile(theory + 0.01, theory, 0.5) == pytest.approx(0.01 / 0.5)
     with pytest.raises(ValueError, match="over all time"):
         rmse_profile(theory, theory, 0.2)
+
+
+def test_rmse_series_of_a_current_plus_orbital_velocity_matches_closed_form() -> None:
+    # u = U + a cos(wt) on an opposing current (U < 0): normalised by max |theory| = |U| + a; a phase
+    # error e in the orbital part gives a sqrt(2) |sin(e/2)| / (|U| + a) over whole periods
+    t = np.linspace(0, 20, 200001)[:-1]
+    U, a, w, e = -0.3, 0.1, math.pi, 0.2
+    theory = U + a * np.cos(w * t)
+    got = rmse_series(U + a * np.cos(w * t + e), theory)
+    assert got == pytest.approx(a * math.sqrt(2) * abs(math.sin(e / 2)) / (abs(U) + a), rel=1e-6)
+    assert rmse_series(theory, theory) == 0.0
+    with pytest.raises(ValueError, match="zero over the whole window"):
+        rmse_series([0.01, 0.02], [0.0, 0.0])
+    with pytest.raises(ValueError, match="not finite"):
+        rmse_series([0.0, np.nan], [0.1, 0.2])
 
 
 def test_nan_measurement_is_an_error_not_dropped() -> None:

@@ -143,3 +143,24 @@ def test_csv_roundtrip_and_plot(tmp_path):
     T.write_csv(path, [{**rows[0], "status": "failed"}])
     with pytest.raises(ValueError, match="no finished point"):
         T.plot(path, tmp_path / "u.png")
+
+
+def test_point_row_reads_the_profiles_and_the_gauge_rmse(tmp_path):
+    # a finished point folder as scripts/campaign.py leaves it: .done, out/log.csv, compare/rmse.csv
+    case_dir = tmp_path / "p"
+    (case_dir / "out").mkdir(parents=True)
+    (case_dir / "compare").mkdir()
+    (case_dir / ".done").write_text('{"status": "done", "wall_s": 12.5, "particles": 900, "card": "cpu"}')
+    (case_dir / "out" / "log.csv").write_text("step,time\n1,0.1\n250,1.0\n")
+    (case_dir / "compare" / "rmse.csv").write_text(
+        "quantity,this_code,paper,ratio\nrmse_eta,0.04,0.033,1.2\nrmse_vx,0.02,0.021,0.95\n"
+        "rmse_vz,0.03,0.026,1.15\nrmse_vx_gauge,0.025,,\nrmse_vz_gauge,0.045,,\n")
+    row = T.point_row("test03", "paper", "base", T.Point(dp=0.05, c0=109.6), case_dir)
+    assert (row["rmse_eta"], row["rmse_u"], row["rmse_w"]) == (0.04, 0.02, 0.03)
+    assert row["rmse_mean"] == pytest.approx(0.03, abs=1e-12)
+    assert (row["rmse_u_gauge"], row["rmse_w_gauge"]) == (0.025, 0.045)
+    assert row["steps"] == 250 and row["status"] == "done"
+    # a compare from before the gauge RMSE existed leaves the columns empty
+    (case_dir / "compare" / "rmse.csv").write_text("quantity,this_code,paper,ratio\nrmse_eta,0.04,0.033,1.2\n")
+    row = T.point_row("test03", "paper", "base", T.Point(dp=0.05, c0=109.6), case_dir)
+    assert row["rmse_u_gauge"] == "" and row["rmse_mean"] == ""
