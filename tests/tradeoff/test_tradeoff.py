@@ -65,15 +65,20 @@ def test_every_grid_point_is_a_case_gencase_accepts(case):
 
 
 def test_point_overrides_make_a_valid_case(tmp_path):
+    import json
+
     from gencase.cli import main
+
+    def run_conf(point, name):  # gencase of test 3 with the point's overrides -> its run.conf
+        argv = [str(T.CASES["test03"]), str(tmp_path / name)]
+        for o in point.overrides():
+            argv += ["--set", o]
+        assert main(argv) == 0
+        return (tmp_path / name / "run.conf").read_text()
 
     p = T.Point(dp=0.06, c0=43.8, inlet="exact", damping_m=6.0, t_focus=10.0, t_end=0.2)
     assert p.length() == pytest.approx(16.98)  # 283 dp: gencase needs L/dp whole
-    argv = [str(T.CASES["test03"]), str(tmp_path / "c")]
-    for o in p.overrides():
-        argv += ["--set", o]
-    assert main(argv) == 0
-    import json
+    run_conf(p, "c")
 
     doc = json.loads((tmp_path / "c" / "case.json").read_text())
     assert doc["config"]["open_boundary"]["inlet_model"] == "exact"
@@ -91,22 +96,14 @@ def test_point_overrides_make_a_valid_case(tmp_path):
     assert not any("inlet_absorption" in o for o in p.overrides())
     fl = T.Point(dp=0.06, c0=43.8, absorb="flather", t_end=0.2)
     assert "open_boundary.inlet_absorption=flather" in fl.overrides() and fl.name.endswith("_inflather_te0.2")
-    argv = [str(T.CASES["test03"]), str(tmp_path / "fl")]
-    for o in fl.overrides():
-        argv += ["--set", o]
-    assert main(argv) == 0
-    assert "inlet_absorption = flather" in (tmp_path / "fl" / "run.conf").read_text()
+    assert "inlet_absorption = flather" in run_conf(fl, "fl")
     with pytest.raises(ValueError, match="absorb"):
         T.Point(dp=0.02, c0=109.6, absorb="sponge").overrides()
     # the inlet buffer's vertical velocity: the case's own unless forced; gencase writes it
     assert not any("inlet_vertical_velocity" in o for o in p.overrides())
     wc = T.Point(dp=0.06, c0=43.8, inlet_w="continuity", t_end=0.2)
     assert wc.name.endswith("_wcontinuity_te0.2")
-    argv = [str(T.CASES["test03"]), str(tmp_path / "wc")]
-    for o in wc.overrides():
-        argv += ["--set", o]
-    assert main(argv) == 0
-    assert "inlet_vertical_velocity = continuity" in (tmp_path / "wc" / "run.conf").read_text()
+    assert "inlet_vertical_velocity = continuity" in run_conf(wc, "wc")
     with pytest.raises(ValueError, match="inlet_w"):
         T.Point(dp=0.02, c0=109.6, inlet_w="theory").overrides()
 
