@@ -319,7 +319,7 @@ TEST(CudaObc, InletVerticalVelocityFromContinuityMatchesCpu) {
   auto gpu = cuda::make_cuda_solver(f.cfg, f.ps, cuda::CudaOptions{}, f.obc);
   // w follows cos(om t - k x) and passes a node near the last step, so its largest value over
   // the run (a om sinh(k z) / sinh(k d) cos(k x) at the start: about 0.05 m/s at the top rows)
-  // is what shows the buffer carries a vertical velocity (it does not move by it: stepped_z).
+  // is what shows the buffer moves vertically.
   float wmax = 0.f;
   for (int i = 0; i < 300; ++i) {
     step_both(*cpu, *gpu, 1);

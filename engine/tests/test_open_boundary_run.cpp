@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 
 #include "backend/cpu/solver_cpu.h"
 #include "physics/absorbing_boundary.h"
@@ -196,9 +195,8 @@ TEST(OpenBoundaryRun, StripLevelIsReferredToTheStillLevelNotTheTheoryAtTimeZero)
 // 0.25 m/s over 0.4 s: 4 layers cross each interface.
 // inlet_vertical_velocity: a steady inlet series of two sections whose u falls with x,
 // u = U + b x, so du/dx = b and continuity gives w = -b z in the inlet buffer. With
-// "continuity" every active inlet buffer particle carries that w after each step; with "zero"
-// (the paper's) exactly 0. With either rule a buffer particle keeps its height from step to step
-// (open_boundary.h stepped_z: w is a velocity of the interactions, the rows do not move).
+// "continuity" every active inlet buffer particle carries that w after each step (its z then
+// moves with it); with "zero" (the paper's) exactly 0.
 TEST(OpenBoundaryRun, InletBufferVerticalVelocityFollowsItsRule) {
   const double U = 0.1, b = -0.05;
   for (bool continuity : {false, true}) {
@@ -211,32 +209,21 @@ TEST(OpenBoundaryRun, InletBufferVerticalVelocityFollowsItsRule) {
     s.u = {float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1]),
            float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1])};
     auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
-    double max_err = 0, max_w = 0, max_dz = 0;
-    std::size_t seen = 0, followed = 0;
-    std::map<std::uint32_t, double> z_before;  // inlet particles' heights before the step, by id
+    double max_err = 0, max_w = 0;
+    std::size_t seen = 0;
     for (int i = 0; i < 40; ++i) {
       const StepReport r = solver->step(1.0);
       ASSERT_FALSE(r.failed) << r.instability.describe();
       const ParticleSet& ps = solver->particles();
-      std::map<std::uint32_t, double> z_now;
       for (std::size_t a = 0; a < ps.size(); ++a) {
         if (ps.type[a] != kInlet) continue;
         const double expect = continuity ? -b * ps.z[a] : 0.0;
         max_err = std::max(max_err, std::fabs(ps.vz[a] - expect));
         max_w = std::max(max_w, std::fabs(double(ps.vz[a])));
         ++seen;
-        z_now[ps.id[a]] = ps.z[a];
-        const auto it = z_before.find(ps.id[a]);
-        if (it != z_before.end()) {
-          max_dz = std::max(max_dz, std::fabs(ps.z[a] - it->second));
-          ++followed;
-        }
       }
-      z_before.swap(z_now);
     }
     EXPECT_GT(seen, 40u * 8u * 10u);
-    EXPECT_GT(followed, 39u * 8u * 10u);
-    EXPECT_EQ(max_dz, 0.0) << "a buffer particle changed height (w moved it)";
     if (continuity) {
       EXPECT_GT(max_w, 0.5 * -b * f.cfg.still_water_level);  // up to -b d near the surface
       EXPECT_LT(max_err, 1e-5) << "w = -b z";

@@ -94,19 +94,6 @@ WCF_HD inline float zone_vertical_velocity(const ObcState& s, int k, double z) {
   return inlet_w_continuity(s.inlet, static_cast<float>(z));
 }
 
-// Height of a particle of type t after a predictor or corrector step that took it from z_old to
-// z_new. Buffer particles keep theirs: the imposed w (zone_vertical_velocity) is their velocity
-// in the interactions (the fluid's continuity, viscosity and the particle that crosses into the
-// fluid carry it) but does not move them, so the buffer stays the lattice of rows that the
-// lattice rule below relies on, as with w = 0 (where this is exact). Moved by w, the buffer's
-// rows drifted into one another: at dp 0.05 interface pairs closer than 0.1 dp in 55 of 181
-// snapshots of the steepest ladder point against 10 of 178 with fixed heights, and at dp 0.02
-// that point failed at the inlet's crest (docs/stability.md, "The device scale with the
-// inlet's w from continuity").
-WCF_HD inline double stepped_z(std::uint8_t t, double z_old, double z_new) {
-  return is_buffer(t) ? z_old : z_new;
-}
-
 // Life-cycle decision of one particle between steps (docs/engine.md).
 enum ObcAction : std::uint8_t {
   kObcKeep = 0,

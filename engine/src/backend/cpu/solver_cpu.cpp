@@ -101,7 +101,7 @@ class SolverCpu final : public Solver {
       const KinematicState s0{x0_[a], z0_[a], vx0_[a], vz0_[a], dev0_[a]};
       const KinematicState s = symplectic_predictor(s0, ax_[a], az_[a], drho_[a], dt);
       ps_.x[a] = s.x;
-      ps_.z[a] = stepped_z(ps_.type[a], s0.z, s.z);
+      ps_.z[a] = s.z;
       ps_.vx[a] = s.vx;
       ps_.vz[a] = s.vz;
       ps_.rho_dev[a] = s.rho_dev;
@@ -126,7 +126,7 @@ class SolverCpu final : public Solver {
       const KinematicState s =
           symplectic_corrector(s0, ax_[a], az_[a], drho_[a], ph_.rho0, ps_.rho_dev[a], dt);
       ps_.x[a] = s.x;
-      ps_.z[a] = stepped_z(ps_.type[a], s0.z, s.z);
+      ps_.z[a] = s.z;
       ps_.vx[a] = s.vx;
       ps_.vz[a] = s.vz;
       ps_.rho_dev[a] = s.rho_dev;
@@ -516,7 +516,7 @@ class SolverCpu final : public Solver {
   // density of every active buffer particle at time t. The density reads fluid (type 0)
   // neighbours only, so the buffer values can be written in place. In the corrector the imposed
   // velocity is also the velocity of the step (midpoint rule for the buffer positions:
-  // x^{n+1} = x^n + dt u; z^{n+1} = z^n, the imposed w moves no buffer particle: stepped_z).
+  // x^{n+1} = x^n + dt u, z^{n+1} = z^n + dt w).
   void impose_buffer_conditions(double t, bool corrector) {
     if (!obc_on()) return;
     const ObcState st = obc_state(t);

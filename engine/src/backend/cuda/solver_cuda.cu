@@ -809,7 +809,7 @@ __global__ void predictor_kernel(std::uint32_t n, SavedView S, CurView C,
     const KinematicState s0{S.x[a], S.z[a], S.vx[a], S.vz[a], S.rho_dev[a]};
     const KinematicState s = symplectic_predictor(s0, ax[a], az[a], drho[a], dt);
     x = s.x;
-    z = stepped_z(t, s0.z, s.z);
+    z = s.z;
     C.vx[a] = s.vx;
     C.vz[a] = s.vz;
     rho_dev = s.rho_dev;
@@ -864,7 +864,7 @@ __global__ void corrector_kernel(std::uint32_t n, SavedView S, CurView C, const 
     const KinematicState s0{S.x[a], S.z[a], S.vx[a], S.vz[a], S.rho_dev[a]};
     const KinematicState s = symplectic_corrector(s0, ax[a], az[a], drho[a], ph.rho0, C.rho_dev[a], dt);
     x = s.x;
-    z = stepped_z(t, s0.z, s.z);
+    z = s.z;
     vx = s.vx;
     vz = s.vz;
     rho_dev = s.rho_dev;
