@@ -382,7 +382,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         s = sub.add_parser(name)
         s.add_argument("--scale", choices=("device", "small", "focus", "mid"), default="device")
         s.add_argument("--axes", help="comma-separated: steepness, opposing, coarse, low_c0, cfl, long (default all)")
-        s.add_argument("--match", help="only the points whose label contains this text (several: A|B)")
+        s.add_argument("--match", help="only the points whose label contains this text, plain text, not a regex (several: A|B)")
         s.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                        help="a gencase --set added to every point after its own (repeatable), e.g. "
                             "open_boundary.inlet_vertical_velocity=continuity (the paper cases say zero)")
