@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One device call (from a bundle of scripts/device-bundle): stability ladders at the device scale on the GPU.
 # AXES (default steepness,opposing), JOBS (default 4), MATCH (optional: plain label text, not a regex;
-# several: A|B), KT (the ladder's time limit, s, default 540), WORK (the stability tool's --out, default /tmp/stab; give two ladders of one call their own),
+# several: A|B), KT (the ladder's time limit, s, default 540), WORK (the stability tool's --out, default
+# /tmp/stab; give two ladders of one call their own),
 # SET (optional, a gencase FIELD=VALUE added to every point: scripts/stability --set, e.g.
 # open_boundary.inlet_vertical_velocity=continuity),
 # KEEP=1 (keep stable points' case folders and report each: the eta gauges at x = 3, 4.5, 5.5, 6.5, 8 m,
