@@ -1,10 +1,14 @@
 // A short uniform-current flume run on the CPU backend (open inlet and outlet buffers):
 // buffer refilling keeps each buffer's count within one layer, the fluid count is steady,
 // the inflow equals rho U d t, the bookkeeping closes, and nothing goes NaN; and the outlet's
-// level strip is where run.conf puts it; the inlet buffer's vz follows its run.conf rule.
+// level strip is where run.conf puts it; the inlet buffer's vz follows its run.conf rule and,
+// under continuity, moves the inactive particles' rows with the active ones.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "backend/cpu/solver_cpu.h"
 #include "physics/absorbing_boundary.h"
@@ -231,6 +235,47 @@ TEST(OpenBoundaryRun, InletBufferVerticalVelocityFollowsItsRule) {
       EXPECT_EQ(max_w, 0.0);
     }
   }
+}
+
+// Under continuity the inactive inlet particles (above the surface) move with w as the active
+// ones do, so a row that crosses the surface keeps rising with the rows below it. A steady
+// stretching flow, w = -b z with b = -2 1/s (u = U + b x), lifts every row through the still
+// surface within 0.1 s: no two inlet particles, active or inactive, come closer than the
+// lattice rule's 0.75 dp. Left where they were deactivated, the rows piled up just above the
+// surface, dt w (~1e-4 m) apart.
+TEST(OpenBoundaryRun, InletRowsRiseThroughTheSurfaceWithoutPilingUp) {
+  const double U = 0.1, b = -2.0;
+  Flume f = make_flume(U, false);
+  f.cfg.inlet_w_continuity = true;
+  InletSeries& s = f.obc.inlet;
+  s.n_sections = 2;
+  s.x_sections = {-0.15, -0.05};
+  s.zs = {s.zs[0], s.zs[0], s.zs[1], s.zs[1]};
+  s.u = {float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1]),
+         float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1])};
+  auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
+  const double dp = f.cfg.dp, d = f.cfg.still_water_level;
+  while (solver->time() < 0.1) {
+    const StepReport r = solver->step(0.1 - solver->time());
+    ASSERT_FALSE(r.failed) << r.instability.describe();
+  }
+  SolverState st;
+  solver->save(st);
+  std::vector<std::pair<double, double>> inlet;  // (x, z) of every inlet particle
+  std::size_t above = 0;
+  for (const ParticleSet* set : {&st.active, &st.inactive})
+    for (std::size_t a = 0; a < set->size(); ++a)
+      if (set->type[a] == kInlet) {
+        inlet.emplace_back(set->x[a], set->z[a]);
+        if (set == &st.inactive && set->z[a] > d + 2.0 * dp) ++above;
+      }
+  EXPECT_GT(above, 8u) << "rows carried at least two rows' spacing above the surface";
+  double closest = 1e9;
+  for (std::size_t i = 0; i < inlet.size(); ++i)
+    for (std::size_t j = i + 1; j < inlet.size(); ++j)
+      closest = std::min(closest, std::hypot(inlet[i].first - inlet[j].first,
+                                             inlet[i].second - inlet[j].second));
+  EXPECT_GT(closest, 0.75 * dp) << inlet.size() << " inlet particles";
 }
 
 TEST(OpenBoundaryRun, FollowingCurrentKeepsCountsSteady) { run_and_check(0.25, true, 0.4); }

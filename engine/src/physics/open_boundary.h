@@ -88,7 +88,14 @@ WCF_HD inline float zone_velocity(const ObcState& s, int k, double x, double z) 
   return inlet_velocity(s.inlet, s.inlet.n_sections - 1, static_cast<float>(z)) + s.absorb_du[0];
 }
 
-// Vertical velocity imposed on an active buffer particle of zone k at height z (file comment).
+// Vertical velocity imposed on a buffer particle of zone k at height z (file comment). Active
+// particles carry it and are moved by it (the integrator); inactive ones, above the surface, are
+// moved by it too (the backends' inactive advance), so every particle of the buffer follows the
+// same vertical motion z(t) and the rows stay rows. With the inactive particles left at their
+// heights, each row that the moving surface deactivated was frozen there and the next row came
+// up onto it: on reactivation two particles stood almost on one another, the steep-wave ladder
+// failed at the inlet's crest at dp 0.02 (docs/stability.md, "The inlet's inactive particles
+// moved by w").
 WCF_HD inline float zone_vertical_velocity(const ObcState& s, int k, double z) {
   if (k != 0 || !s.inlet_w_continuity) return 0.f;
   return inlet_w_continuity(s.inlet, static_cast<float>(z));

@@ -538,13 +538,18 @@ class SolverCpu final : public Solver {
     }
   }
 
-  // Inactive particles move with the imposed velocity too (midpoint time).
+  // Inactive particles move with the imposed velocity too (midpoint time), w included
+  // (zone_vertical_velocity: 0 but under continuity at the inlet), so the buffer's rows stay
+  // rows above the surface as below it (physics/open_boundary.h zone_vertical_velocity).
   void advance_inactive(double t_mid, double dt) {
     if (inactive_.size() == 0) return;
     const ObcState st = obc_state(t_mid);
-    for (std::size_t r = 0; r < inactive_.size(); ++r)
-      inactive_.x[r] += dt * zone_velocity(st, zone_of_type(inactive_.type[r]), inactive_.x[r],
-                                           inactive_.z[r]);
+    for (std::size_t r = 0; r < inactive_.size(); ++r) {
+      const int k = zone_of_type(inactive_.type[r]);
+      const double x = inactive_.x[r], z = inactive_.z[r];
+      inactive_.x[r] = x + dt * zone_velocity(st, k, x, z);
+      inactive_.z[r] = z + dt * zone_vertical_velocity(st, k, z);
+    }
   }
 
   // Eqs. (31)-(32) on fluid particles after the step.

@@ -829,7 +829,7 @@ struct DampingParams {
 
 // Corrector (physics/symplectic.h), the damping zone (Eqs. 31-32, fluid only, after the
 // corrector as on the CPU) and the guards (physics/guards.h) of the active particles; the
-// inactive reservoir advances with the imposed velocity at t + dt/2 (st_mid; obc only).
+// inactive reservoir advances with the imposed velocity (u, w) at t + dt/2 (st_mid; obc only).
 template <class Phys>
 __global__ void corrector_kernel(std::uint32_t n, SavedView S, CurView C, const std::uint8_t* type,
                                  const float* ax, const float* az, const float* drho,
@@ -841,10 +841,13 @@ __global__ void corrector_kernel(std::uint32_t n, SavedView S, CurView C, const 
   const double dt = ctl->dt;
   const std::uint8_t t = type[a];
   if (a >= ctl->n_act) {
-    if (st_mid && a < ctl->n_live) {  // CPU advance_inactive: x += dt u(x, z; t + dt/2)
-      const double x0 = S.x[a];
-      const float u = zone_velocity(*st_mid, zone_of_type(t), x0, S.z[a]);
+    if (st_mid && a < ctl->n_live) {  // CPU advance_inactive: (x, z) += dt (u, w)(x, z; t + dt/2)
+      const double x0 = S.x[a], z0 = S.z[a];
+      const int k = zone_of_type(t);
+      const float u = zone_velocity(*st_mid, k, x0, z0);
+      const float w = zone_vertical_velocity(*st_mid, k, z0);
       C.x[a] = __dadd_rn(x0, __dmul_rn(dt, static_cast<double>(u)));
+      C.z[a] = __dadd_rn(z0, __dmul_rn(dt, static_cast<double>(w)));
     }
     return;
   }
