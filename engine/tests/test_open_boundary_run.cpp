@@ -196,22 +196,27 @@ TEST(OpenBoundaryRun, StripLevelIsReferredToTheStillLevelNotTheTheoryAtTimeZero)
   EXPECT_LT(oc.du[1], 0.0);  // at rest and below the target: the outlet lets fluid in
 }
 
-// 0.25 m/s over 0.4 s: 4 layers cross each interface.
-// inlet_vertical_velocity: a steady inlet series of two sections whose u falls with x,
-// u = U + b x, so du/dx = b and continuity gives w = -b z in the inlet buffer. With
-// "continuity" every active inlet buffer particle carries that w after each step (its z then
-// moves with it); with "zero" (the paper's) exactly 0.
+// A flume whose steady inlet series has two sections with u falling (b < 0) or rising along x,
+// u = U + b x, so du/dx = b and continuity gives w = -b z in the inlet buffer.
+static Flume sloped_inlet_flume(double U, double b, bool continuity) {
+  Flume f = make_flume(U, false);
+  f.cfg.inlet_w_continuity = continuity;
+  InletSeries& s = f.obc.inlet;
+  s.n_sections = 2;
+  s.x_sections = {-0.15, -0.05};
+  s.zs = {s.zs[0], s.zs[0], s.zs[1], s.zs[1]};
+  s.u = {float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1]),
+         float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1])};
+  return f;
+}
+
+// inlet_vertical_velocity on sloped_inlet_flume: with "continuity" every active inlet buffer
+// particle carries w = -b z after each step (its z then moves with it); with "zero" (the
+// paper's) exactly 0.
 TEST(OpenBoundaryRun, InletBufferVerticalVelocityFollowsItsRule) {
   const double U = 0.1, b = -0.05;
   for (bool continuity : {false, true}) {
-    Flume f = make_flume(U, false);
-    f.cfg.inlet_w_continuity = continuity;
-    InletSeries& s = f.obc.inlet;
-    s.n_sections = 2;
-    s.x_sections = {-0.15, -0.05};
-    s.zs = {s.zs[0], s.zs[0], s.zs[1], s.zs[1]};
-    s.u = {float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1]),
-           float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1])};
+    Flume f = sloped_inlet_flume(U, b, continuity);
     auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
     double max_err = 0, max_w = 0;
     std::size_t seen = 0;
@@ -239,20 +244,12 @@ TEST(OpenBoundaryRun, InletBufferVerticalVelocityFollowsItsRule) {
 
 // Under continuity the inactive inlet particles (above the surface) move with w as the active
 // ones do, so a row that crosses the surface keeps rising with the rows below it. A steady
-// stretching flow, w = -b z with b = -2 1/s (u = U + b x), lifts every row through the still
-// surface within 0.1 s: no two inlet particles, active or inactive, come closer than the
+// stretching flow (sloped_inlet_flume), w = -b z with b = -2 1/s, lifts every row through the
+// still surface within 0.1 s: no two inlet particles, active or inactive, come closer than the
 // lattice rule's 0.75 dp. Left where they were deactivated, the rows piled up just above the
 // surface, dt w (~1e-4 m) apart.
 TEST(OpenBoundaryRun, InletRowsRiseThroughTheSurfaceWithoutPilingUp) {
-  const double U = 0.1, b = -2.0;
-  Flume f = make_flume(U, false);
-  f.cfg.inlet_w_continuity = true;
-  InletSeries& s = f.obc.inlet;
-  s.n_sections = 2;
-  s.x_sections = {-0.15, -0.05};
-  s.zs = {s.zs[0], s.zs[0], s.zs[1], s.zs[1]};
-  s.u = {float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1]),
-         float(U + b * s.x_sections[0]), float(U + b * s.x_sections[1])};
+  Flume f = sloped_inlet_flume(0.1, -2.0, true);
   auto solver = make_cpu_solver(f.cfg, f.ps, f.obc);
   const double dp = f.cfg.dp, d = f.cfg.still_water_level;
   while (solver->time() < 0.1) {
@@ -278,6 +275,7 @@ TEST(OpenBoundaryRun, InletRowsRiseThroughTheSurfaceWithoutPilingUp) {
   EXPECT_GT(closest, 0.75 * dp) << inlet.size() << " inlet particles";
 }
 
+// 0.25 m/s over 0.4 s: 4 layers cross each interface.
 TEST(OpenBoundaryRun, FollowingCurrentKeepsCountsSteady) { run_and_check(0.25, true, 0.4); }
 
 // Opposing current: the fluid flows out through the inlet and in through the outlet; the
