@@ -113,9 +113,9 @@ class OpenBoundaryConfig:
     inlet_model: InletModel = "auto"
     inlet_sections: int = 3  # vertical sections of the inlet buffer (the paper's 3)
     # vz of the inlet buffer: "continuity": w(z) = -int_0^z du/dx dz' from the imposed u of the
-    # two innermost sections (engine physics/inlet_profile.h inlet_w_continuity; RMSE(eta) 11-19 %
-    # lower on tests 3 and 12 at dp 0.05: docs/tradeoff.md), or "zero" (the paper's, after
-    # Verbrugge et al. 2019; the paper cases say so)
+    # two innermost sections (engine physics/inlet_profile.h inlet_w_continuity; at dp 0.05 the
+    # gauge's mean RMSE 5 and 17 % lower on tests 3 and 12: docs/tradeoff.md), or "zero" (the
+    # paper's, after Verbrugge et al. 2019; the paper cases say so)
     inlet_vertical_velocity: InletVerticalVelocity = "continuity"
     # Absorbing (Flather) open boundaries, docs/engine.md "Absorbing open boundaries". "auto": outlet
     # flather with waves or a current; inlet flather with a current and no waves; else none.
