@@ -4,43 +4,24 @@ buffer's buffer_layers columns), and eta at the innermost section. Prints per sn
 N / N_lattice, then the mean and range of the ratio, the ratio's regression on eta_inner over the RMSE window,
 and the ratio at the snapshots of the highest crests. usage: python3 buffer_fill.py CASE_DIR [T0 [T1]]
 (the window of the summary, default 10 s to the end)
-(PYTHONPATH=postproc)"""
+(PYTHONPATH=postproc:gencase)"""
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from gencase.inlet import read_inlet
+from postproc.runconf import read_run_conf
 from postproc.snapshot import list_snapshots, read_snapshot
-
-
-def header(path: Path) -> dict[str, str]:
-    h = {}
-    for line in open(path):
-        if not line.startswith("#"):
-            break
-        k, _, v = line[1:].partition("=")
-        h[k.strip()] = v.strip()
-    return h
-
-
-def conf(path: Path) -> dict[str, str]:
-    c = {}
-    for line in open(path):
-        k, sep, v = line.partition("=")
-        if sep:
-            c[k.strip()] = v.split("#")[0].strip()
-    return c
-
 
 case = Path(sys.argv[1])
 t0 = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0
 t1 = float(sys.argv[3]) if len(sys.argv) > 3 else float("inf")
-rc = conf(case / "run.conf")
-dp, nb, xi = float(rc["dp"]), int(rc["buffer_layers"]), float(rc["inlet_x"])
-h = header(case / "inlet.dat")
+rc = read_run_conf(case / "run.conf")
+dp, nb, xi = rc.get_float("dp"), int(rc.get_float("buffer_layers")), rc.get_float("inlet_x")
+h, dat = read_inlet(case / "inlet.dat")
 ns, nh = int(h["n_sections"]), int(h["n_heights"])
 xsec = np.array([float(v) for v in h["x_sections"].split(",")])
-dat = np.loadtxt(case / "inlet.dat", comments="#")
 cols_x = xi - (np.arange(nb) + 0.5) * dp
 nearest = np.array([int(np.argmin(np.abs(x - xi - xsec))) for x in cols_x])
 rows = []
