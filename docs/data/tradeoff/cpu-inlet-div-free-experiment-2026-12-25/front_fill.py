@@ -3,39 +3,36 @@ fluid): per snapshot the active inlet particles (type 2) with x in [x_i - F dp, 
 there (the rows (j + 1/2) dp below the nearest section's zs, per column), F columns (default buffer_layers / 2),
 and the same for the whole buffer (x in [x_i - W, x_i]). Prints a summary over the window T0-T1 (default 10 s to
 the end): mean ratio and the mean at the highest 5 % of the innermost section's crests.
-usage: python3 front_fill.py CASE_DIR [T0 [T1 [F]]]   (PYTHONPATH=postproc:gencase)"""
+usage: python3 front_fill.py CASE_DIR [T0 [T1 [F]]]   (PYTHONPATH=postproc:gencase; the buffer's layout is
+../cpu-inlet-w-inactive-2026-12-25/buffer_fill.py's)"""
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from gencase.inlet import read_inlet
-from postproc.runconf import read_run_conf
 from postproc.snapshot import list_snapshots, read_snapshot
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "cpu-inlet-w-inactive-2026-12-25"))
+from buffer_fill import BufferLayout  # noqa: E402
 
 case = Path(sys.argv[1])
 t0 = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0
 t1 = float(sys.argv[3]) if len(sys.argv) > 3 else float("inf")
-rc = read_run_conf(case / "run.conf")
-dp, nb, xi = rc.get_float("dp"), int(rc.get_float("buffer_layers")), rc.get_float("inlet_x")
+b = BufferLayout(case)
+dp, nb, xi = b.dp, b.nb, b.xi
 F = int(sys.argv[4]) if len(sys.argv) > 4 else nb // 2
-h, dat = read_inlet(case / "inlet.dat")
-ns, nh = int(h["n_sections"]), int(h["n_heights"])
-xsec = np.array([float(v) for v in h["x_sections"].split(",")])
-cols_x = xi - (np.arange(nb) + 0.5) * dp
-nearest = np.array([int(np.argmin(np.abs(x - xi - xsec))) for x in cols_x])
 rows = []
 for f in list_snapshots(case):
     s = read_snapshot(f)
     if s.time < t0 - 1e-9 or s.time > t1 + 1e-9:
         continue
-    zs = np.array([np.interp(s.time, dat[:, 0], dat[:, 1 + k * (nh + 1)]) for k in range(ns)])
-    lat = [int(np.floor(zs[k] / dp + 0.5)) for k in nearest]
+    zs = b.surfaces(s.time)
+    lat = b.column_lattice(zs)
     typ, x = s.fields["type"], s.fields["x"]
     inl = typ == 2
     n_front = int((inl & (x >= xi - F * dp) & (x <= xi)).sum())
     n_all = int((inl & (x >= xi - nb * dp) & (x <= xi)).sum())
-    rows.append((s.time, zs[-1] - float(h["still_water_level"]), n_front / sum(lat[:F]), n_all / sum(lat)))
+    rows.append((s.time, zs[-1] - b.still, n_front / sum(lat[:F]), n_all / sum(lat)))
 a = np.array(rows)
 top = a[:, 1] >= np.quantile(a[:, 1], 0.95)
 low = a[:, 1] <= np.quantile(a[:, 1], 0.05)
